@@ -143,6 +143,8 @@ def run_cutting_arm(
     dt: Annotated[str | None, typer.Option(help="time step, e.g. '1 ms'")] = None,
     duration: Annotated[str | None, typer.Option(help="simulated time, e.g. '30 s'")] = None,
     solver: Annotated[str | None, typer.Option(help="newmark, hht, rk4 or dopri5")] = None,
+    report: Annotated[bool, typer.Option("--report",
+                                         help="write OUT/report.html at the end")] = False,
 ):
     """Single-DOF cutting arm on the lift cylinder (paper 002)."""
     from .config.loader import load_config
@@ -166,6 +168,8 @@ def run_cutting_arm(
         _save_partial(exc, out, ["theta"])
         raise
     paths = write_outputs(result, out)
+    if report:
+        paths["report"] = _write_report(out)
     _print_summary(result.summary, paths)
 
 
@@ -201,6 +205,24 @@ def _run_machine(model: str, out: Path, preset=None, config=None, overrides=None
              **plot_run(res.dataset, out, loaded.settings.simulation.steady_start,
                         spectra=spectra)}
     return res, paths
+
+
+def _write_report(folder: Path) -> Path:
+    from .report import write_report
+
+    return write_report(folder)
+
+
+def _machine_report(model: str, out: Path, preset, config, overrides, paths) -> None:
+    """modes.csv (for the report's modal table) and report.html of a machine run."""
+    import importlib
+
+    from .results import write_csv
+
+    mod = importlib.import_module(_MACHINE_MODELS[model][0])
+    paths["modes"] = write_csv(mod.modes_table(mod.load(preset, config, overrides)),
+                               out / "modes.csv")
+    paths["report"] = _write_report(out)
 
 
 def _print_machine(res, paths) -> None:
@@ -239,26 +261,35 @@ _Pitch = Annotated[float | None, typer.Option(help="pitch angle, deg")]
 _Duration = Annotated[float | None, typer.Option(help="simulated time, s")]
 _Dt = Annotated[float | None, typer.Option(help="time step, s")]
 _Seed = Annotated[int | None, typer.Option(help="random seed of the loads")]
+_Report = Annotated[bool, typer.Option("--report", help="write OUT/report.html at the end")]
 
 
 @run_app.command("traction-swing")
 @handles_errors
 def run_traction_swing(out: _Out, preset: _Preset = None, config: _Config = None,
                        speed: _Speed = None, hardness: _Hardness = None, pitch: _Pitch = None,
-                       duration: _Duration = None, dt: _Dt = None, seed: _Seed = None):
+                       duration: _Duration = None, dt: _Dt = None, seed: _Seed = None,
+                       report: _Report = False):
     """13-DOF traction-swing model of the MG500/1130WD (paper 000)."""
     over = _machine_overrides(speed, hardness, pitch, duration, dt, seed)
-    _print_machine(*_run_machine("traction-swing", out, preset, config, over))
+    res, paths = _run_machine("traction-swing", out, preset, config, over)
+    if report:
+        _machine_report("traction-swing", out, preset, config, over, paths)
+    _print_machine(res, paths)
 
 
 @run_app.command("vertical-pitch")
 @handles_errors
 def run_vertical_pitch(out: _Out, preset: _Preset = None, config: _Config = None,
                        speed: _Speed = None, hardness: _Hardness = None, pitch: _Pitch = None,
-                       duration: _Duration = None, dt: _Dt = None, seed: _Seed = None):
+                       duration: _Duration = None, dt: _Dt = None, seed: _Seed = None,
+                       report: _Report = False):
     """13-DOF vertical-pitch model of the MG500/1130WD (paper 001; not yet calibrated)."""
     over = _machine_overrides(speed, hardness, pitch, duration, dt, seed)
-    _print_machine(*_run_machine("vertical-pitch", out, preset, config, over))
+    res, paths = _run_machine("vertical-pitch", out, preset, config, over)
+    if report:
+        _machine_report("vertical-pitch", out, preset, config, over, paths)
+    _print_machine(res, paths)
 
 
 modes_app = typer.Typer(help="Natural frequencies and mode shapes of a linearised model.",
@@ -409,7 +440,9 @@ def _print_summary(summary, paths):
 def demo(out: Annotated[Path, typer.Option("--out", help="output folder")] = Path("results/demo")):
     """The main jobs on the built-in presets: the 13-DOF traction-swing model of the
     MG500/1130WD at the base condition (v = 3 m/min, f = 3, pitch 0) and the four-group
-    cutting-arm study of paper 002."""
+    cutting-arm study of paper 002; ends with OUT/report.html of both runs."""
+    import importlib
+
     from .config.loader import load_config
     from .models.cutting_arm import CuttingArmConfig
     from .models.cutting_arm.output import write_outputs
@@ -428,7 +461,24 @@ def demo(out: Annotated[Path, typer.Option("--out", help="output folder")] = Pat
     paths = write_outputs(result, out / "cutting_arm")
     out_console.print("[bold]cutting arm, yang2018-cutting-arm, four groups[/bold]")
     _print_summary(result.summary, paths)
+    from .results import write_csv
+
+    mod = importlib.import_module(_MACHINE_MODELS["traction-swing"][0])
+    write_csv(mod.modes_table(mod.load("mg500-1130wd")), out / "traction_swing" / "modes.csv")
+    report = _write_report(out)
     out_console.print(f"[green]demo finished; results and figures are in {out.resolve()}[/green]")
+    out_console.print(f"[bold]report of the base-condition runs:[/bold] {report.resolve()}")
+
+
+@app.command("report")
+@handles_errors
+def report_cmd(
+    folder: Annotated[Path, typer.Argument(help="run folder (result.nc), study folder "
+                                                "(study.zarr), or a folder of them")],
+):
+    """Write FOLDER/report.html: one self-contained, interactive HTML report (offline)."""
+    path = _write_report(folder)
+    out_console.print(f"  report {path}")
 
 
 loads_app = typer.Typer(help="Drum loads: histories, speed-correction fit, calibration.")

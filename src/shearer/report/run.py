@@ -172,8 +172,9 @@ def spectra_section(page: Page, ds: xr.Dataset) -> None:
                 amp.append({"type": "scatter", "mode": "lines", "name": label,
                             "x": numbers(ff), "y": numbers(aa, 5), "line": {"width": 1}})
                 k = ps.freq <= fmax
+                ff, pp = minmax_envelope(ps.freq[k], ps.psd[k], N_BINS)
                 psd.append({"type": "scatter", "mode": "lines", "name": label,
-                            "x": numbers(ps.freq[k]), "y": numbers(ps.psd[k], 5),
+                            "x": numbers(ff), "y": numbers(pp, 5),
                             "line": {"width": 1}})
             if not spectra:
                 continue

@@ -1,0 +1,111 @@
+import json
+import re
+import time
+from html import escape as html_escape
+
+import pytest
+from conftest import EVIL, EVIL_FILE, make_run
+from typer.testing import CliRunner
+
+from shearer.cli import app
+from shearer.errors import ConfigError
+from shearer.report import build_report, find_folders, write_report
+
+runner = CliRunner()
+
+
+def _figures(html: str) -> list[dict]:
+    m = re.search(r'<script type="application/json" id="figure-data">(.*?)</script>', html,
+                  re.S)
+    return json.loads(m.group(1))
+
+
+def test_hostile_strings_are_shown_as_text(run_folder, study_folder, tmp_path):
+    for folder in (run_folder, study_folder, tmp_path):  # tmp_path: both as sub-folders
+        html = write_report(folder).read_text()
+        assert EVIL not in html
+        assert "&lt;script&gt;alert(1)&lt;/script&gt;" in html
+        # the only <script> elements are the page's own three (plotly.js, data, drawing)
+        assert html.count("<script") == 3
+        for fig in _figures(html):
+            assert EVIL not in json.dumps(fig)  # no trace or title carries the raw tag
+
+
+def test_hostile_file_name_is_escaped_text_and_a_quoted_link(run_folder):
+    from urllib.parse import quote
+
+    html = build_report(run_folder)
+    assert EVIL_FILE not in html
+    assert f"{html_escape(EVIL_FILE)}</a>" in html
+    assert f'href="{quote(EVIL_FILE)}"' in html and "%3Cscript%3E" in quote(EVIL_FILE)
+
+
+def test_run_report_contents(run_folder):
+    html = build_report(run_folder)
+    figs = _figures(html)
+    titles = [f["layout"]["title"]["text"] for f in figs]
+    # displacement and acceleration split by unit (m, rad), the wheel force, spectra + PSD
+    assert "displacement (m)" in titles and "displacement (rad)" in titles
+    assert "acceleration (m/s^2)" in titles and "wheel_force (N)" in titles
+    assert any(t.startswith("amplitude spectrum of acceleration") for t in titles)
+    assert any(t.startswith("PSD of acceleration") for t in titles)
+    acc_m = next(f for f in figs if f["layout"]["title"]["text"] == "acceleration (m/s^2)")
+    assert len(acc_m["data"]) == 8  # the 8 DOFs in m (13 minus 5 in rad)
+    for section in ("Configuration", "Summary statistics", "Modal table", "Time histories",
+                    "Spectra and PSD", "Figures (PNG)"):
+        assert f">{section}</h3>" in html
+    assert "masses.drum" in html and "000 Table 5" in html  # provenance table
+    assert "11.3" in html  # modal table from modes.csv
+    assert "phi_q1" in html  # mode shapes in the details table
+
+
+def test_study_report_plots_every_statistic_against_every_parameter(study_folder):
+    figs = _figures(build_report(study_folder))
+    titles = sorted(f["layout"]["title"]["text"] for f in figs)
+    assert titles == sorted(f"{s} against {p}" for s in ("rms", "dominant_hz")
+                            for p in ("speed", "hardness"))
+    rms_speed = next(f for f in figs if f["layout"]["title"]["text"] == "rms against speed")
+    assert {t["name"] for t in rms_speed["data"]} == {"x4", "gamma2"}
+    assert all(len(t["x"]) == 4 for t in rms_speed["data"])
+
+
+def test_twenty_second_13_dof_run_gives_a_small_report(tmp_path):
+    ds = make_run(tmp_path / "big", duration=20.0, dt=1e-4)
+    t0 = time.perf_counter()
+    path = write_report(tmp_path / "big")
+    elapsed = time.perf_counter() - t0
+    size = path.stat().st_size
+    assert size < 10e6, f"{size / 1e6:.1f} MB"
+    assert elapsed < 20
+    # the decimated traces keep the global extremes of each signal (to the 5 digits shown)
+    figs = _figures(path.read_text())
+    acc = next(f for f in figs if f["layout"]["title"]["text"] == "acceleration (m/s^2)")
+    for tr in acc["data"]:
+        y = ds.acceleration.sel(dof=tr["name"]).values
+        assert max(tr["y"]) == pytest.approx(y.max(), rel=1e-4)
+        assert min(tr["y"]) == pytest.approx(y.min(), rel=1e-4)
+        assert len(tr["y"]) <= 2000
+
+
+def test_not_a_run_folder_is_a_config_error(tmp_path):
+    with pytest.raises(ConfigError, match="neither a run folder"):
+        find_folders(tmp_path)
+    r = runner.invoke(app, ["report", str(tmp_path)])
+    assert r.exit_code == 2 and "neither a run folder" in r.output
+    assert "Traceback" not in r.output
+    (tmp_path / "r").mkdir()
+    (tmp_path / "r" / "result.nc").write_text("not netcdf")
+    r = runner.invoke(app, ["report", str(tmp_path / "r")])
+    assert r.exit_code == 2 and "result.nc" in r.output and "cannot read" in r.output
+
+
+def test_report_command_and_run_report_flag(tmp_path, run_folder):
+    r = runner.invoke(app, ["report", str(run_folder)])
+    assert r.exit_code == 0, r.output
+    assert (run_folder / "report.html").stat().st_size > 1e5
+    out = tmp_path / "arm"
+    r = runner.invoke(app, ["run", "cutting-arm", "--group", "2", "--duration", "12 s",
+                            "--report", "--out", str(out)])
+    assert r.exit_code == 0, r.output
+    html = (out / "report.html").read_text()
+    assert "yang2018-cutting-arm" in html and "theta_acc" in html

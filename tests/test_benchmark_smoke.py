@@ -103,3 +103,33 @@ def test_python_rhs_matches_compiled_model(bench):
         bench.gapped_hertz(t, q - dq, v, system.params, fm, np.zeros((n, n)), np.zeros((n, n)))
         J[:, k] = (fp - fm) / (2 * h)
     np.testing.assert_allclose(Kt, J, rtol=1e-5, atol=1e-5 * np.abs(Kt).max())
+
+
+@pytest.fixture(scope="module")
+def vp_bench():
+    # benchmarks/vertical_pitch.py imports its sibling machine_bench (its folder is
+    # sys.path[0] when run as a script)
+    folder = str(BENCH.parent)
+    if folder not in sys.path:
+        sys.path.insert(0, folder)
+    import machine_bench
+    import vertical_pitch
+
+    return machine_bench, vertical_pitch
+
+
+def test_vertical_pitch_rhs_matches_compiled_model(vp_bench):
+    """The scipy right-hand side of benchmarks/vertical_pitch.py and the compiled Newmark
+    describe the same model: a short LSODA run agrees with our Newmark at a fine step."""
+    from scipy.integrate import solve_ivp
+
+    machine_bench, vertical_pitch = vp_bench
+    model, t, sys_ = vertical_pitch.build(duration=0.2, dt_=1e-4)
+    ref = solve(sys_, model.solver_settings(), TimeGrid(dt=2.5e-5, duration=0.2,
+                                                        save_every=40))
+    rhs = machine_bench.python_rhs(sys_)
+    r = solve_ivp(rhs, (0, 0.2), np.zeros(26), method="LSODA", t_eval=ref.t, rtol=1e-8,
+                  atol=1e-13)
+    scale = np.max(np.abs(ref.q), axis=0) + 1e-12
+    assert np.max(np.abs(r.y[:13].T - ref.q) / scale) < 1e-2
+    assert np.max(np.abs(ref.q)) > 1e-5  # the drum loads moved the machine

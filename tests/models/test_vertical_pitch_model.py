@@ -1,6 +1,7 @@
 """The assembled vertical-pitch model (paper 001): assembly, compiled pin law against the
-law, and a short run in which the pins bear on their flanks. Calibration to 001 Table 7
-is not done yet (docs/models/vertical_pitch.md)."""
+law, a short run in which the pins bear on their flanks, the calibration target of 001
+Table 7 that the linear model meets, the zero-clearance linear limit against the modes of
+``shearer modes vertical-pitch``, step-size stability (docs/models/vertical_pitch.md)."""
 
 import numpy as np
 import pytest
@@ -9,11 +10,17 @@ from shearer.config.loader import load_config
 from shearer.contact.pin_clearance import pin_contact_core
 from shearer.models.vertical_pitch.config import VerticalPitchConfig
 from shearer.models.vertical_pitch.model import VerticalPitch, static_pin_load
+from shearer.models.vertical_pitch.parameters import DOF_NAMES
+
+
+def model(**over):
+    return VerticalPitch(load_config(VerticalPitchConfig, preset="mg500-1130wd",
+                                     overrides=over).settings)
 
 
 @pytest.fixture(scope="module")
 def vp():
-    return VerticalPitch(load_config(VerticalPitchConfig, preset="mg500-1130wd").settings)
+    return model()
 
 
 def test_matrices(vp):
@@ -66,3 +73,68 @@ def test_short_run_pins_bear(vp):
     late = sol.t > 0.5
     s = sol.q[late, 1] - sol.q[late, 2] - 0.5 * r * sol.q[late, 3]
     assert np.mean(np.abs(s) > c) > 0.9  # the front pin bears on a flank
+
+
+def test_calibrated_modes_match_table7(vp):
+    """The calibrated J puts the front drum-arm swing mode at 14.24 Hz; the lowest mode in
+    which the front walking box moves is within 5 % of 8.76 Hz (001 Table 7). The simulated
+    spectra do not meet the targets (they lock onto the 9.6 Hz drum-load harmonic; see the
+    note), which is why this test is about the modes."""
+    from shearer.models.vertical_pitch.calibration import TABLE7, calibrate_arm, mode_frequency
+
+    assert mode_frequency(vp, "beta1") == pytest.approx(TABLE7["y2"], rel=0.005)
+    assert mode_frequency(vp, "y12") == pytest.approx(TABLE7["y12"], rel=0.05)
+    J = vp.config.vertical.arm_second_moment
+    assert calibrate_arm(vp) == pytest.approx(J, rel=0.01)  # the preset holds the fit
+
+
+def test_zero_clearance_linear_limit_matches_modes():
+    """With zero pin clearance the pin law is linear (F = pi E L delta / (2 sqrt 2)) and the
+    shoes are linear springs: the model is linear. Undamped free vibration of the compiled
+    nonlinear model started from a combination of the low modes printed by
+    ``shearer modes vertical-pitch`` (run.modes_table) equals their modal superposition."""
+    import dataclasses
+
+    from shearer.models.vertical_pitch.run import load, modes_table
+    from shearer.solvers import TimeGrid, solve
+
+    over = {"vertical.pin_hole_radius": "80 mm", "vertical.pin_radius": "80 mm"}
+    table = modes_table(load(overrides=over))
+    m = VerticalPitch(load(overrides=over).settings)
+    c, EL = m.pin()
+    assert c == 0.0
+    assert m.pin_tangent(1e3) == pytest.approx(m.pin_tangent(1e5), rel=1e-9)  # linear
+    low = table[table.frequency_hz < 20.0]
+    assert len(low) >= 3
+    Phi = low[[f"phi_{d}" for d in DOF_NAMES]].to_numpy().T
+    w = 2 * np.pi * low.frequency_hz.to_numpy()
+    amp = 1e-4 * np.array([1.0, -0.7, 0.5, 0.3, -0.2][: len(low)])
+    amp = amp / np.abs(Phi @ amp).max() * 1e-4
+    dt, T = 2e-5, 0.5
+    t = np.arange(int(round(T / dt)) + 1) * dt
+    sys_ = m.system(t, loads=np.zeros((4, t.size)))
+    sys_ = dataclasses.replace(sys_, C=np.zeros_like(sys_.C))
+    sol = solve(sys_, m.solver_settings(), TimeGrid(dt=dt, duration=T, save_every=10),
+                q0=Phi @ amp)
+    assert sol.stats["newton_iterations"] > 0  # the compiled pin law was in the loop
+    expect = (np.cos(np.outer(sol.t, w)) * amp) @ Phi.T
+    err = np.max(np.abs(sol.q - expect)) / np.abs(expect).max()
+    assert err < 1e-3, err
+
+
+def test_statistics_stable_when_dt_halved():
+    """The step of the runs and the benchmark (0.1 ms): halving it changes the statistics
+    of the nonlinear response (pins in and out of contact) by less than 1 %."""
+    over = {"simulation.duration": "4 s", "simulation.steady_start": "2 s"}
+    stats = []
+    for dt in ("0.1 ms", "0.05 ms"):
+        sol, _ = model(**over, **{"simulation.dt": dt}).simulate()
+        m = sol.t >= 2.0
+        row = []
+        for d in ("y2", "y12", "beta1", "y6"):
+            i = DOF_NAMES.index(d)
+            q = sol.q[m, i]
+            row += [np.sqrt(np.mean(sol.a[m, i] ** 2)), np.mean(np.abs(q - q.mean()))]
+        stats.append(row)
+    a, b = np.array(stats)
+    assert np.all(np.abs(a - b) / np.abs(b) < 0.01), (a, b)

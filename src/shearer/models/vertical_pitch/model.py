@@ -121,12 +121,20 @@ class VerticalPitch:
         return SecondOrderSystem(M=M, C=C, K=K, nonlinear=vertical_nonlinear,
                                  force=traction_force, params=p, dof_names=DOF_NAMES)
 
-    def simulate(self, dt=None, duration=None):
+    def solver_settings(self):
+        """Newmark (or HHT) with Newton stopping at max|dq| <= 1e-6 max|q| + 1e-10 m: the
+        pin is in contact nearly every step, and this converges in about one iteration a
+        step; the result differs from a 1e-10 tolerance by ~1e-6 of the response, far below
+        the time-discretisation error at dt = 1e-4 s (~1e-3, benchmarks/vertical_pitch.py).
+        """
+        tol = dict(max_abs=10.0, rtol=1e-6, atol=1e-10)
+        return Newmark(**tol) if self.config.simulation.solver == "newmark" else HHT(**tol)
+
+    def simulate(self, dt=None, duration=None, loads=None):
         sim = self.config.simulation
         grid = TimeGrid(dt=dt or sim.dt, duration=duration or sim.duration)
         t = grid.t0 + grid.dt * np.arange(grid.nsteps + 1)
-        settings = Newmark(max_abs=10.0) if sim.solver == "newmark" else HHT(max_abs=10.0)
-        return solve(self.system(t), settings, grid), t
+        return solve(self.system(t, loads), self.solver_settings(), grid), t
 
 
 def static_pin_load(model: VerticalPitch) -> float:

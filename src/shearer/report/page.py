@@ -127,21 +127,29 @@ class Page:
         return f'<a href="{esc(quote(href))}">{esc(text)}</a>'
 
     def render(self) -> str:
-        from plotly.offline import get_plotlyjs
-
+        """The document; plotly.js (4.8 MB) and the drawing script only when it has
+        figures."""
         toc = "".join(f'<li class="l{lv}"><a href="#{a}">{esc(t)}</a></li>'
                       for a, t, lv in self.toc)
         return (
             "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
             f"<title>{esc(self.title)}</title>"
             f"<style>{_CSS}</style>"
-            f"<script>{get_plotlyjs()}</script></head><body>"
+            f"{self._plotly()}</head><body>"
             f"<h1>{esc(self.title)}</h1><nav><ul>{toc}</ul></nav>"
             + "".join(self.parts)
-            + f'<script type="application/json" id="figure-data">{script_json(self.figures)}'
-              "</script>"
-            + f"<script>{_JS}</script></body></html>\n"
+            + (f'<script type="application/json" id="figure-data">'
+               f"{script_json(self.figures)}</script><script>{_JS}</script>"
+               if self.figures else "")
+            + "</body></html>\n"
         )
+
+    def _plotly(self) -> str:
+        if not self.figures:
+            return ""
+        from plotly.offline import get_plotlyjs
+
+        return f"<script>{get_plotlyjs()}</script>"
 
 
 _CSS = """

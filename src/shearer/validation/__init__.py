@@ -1,0 +1,92 @@
+"""``shearer validate``: every published comparison of the papers' copies that the models
+implemented so far support, against our values, with a tolerance per source (issue 7).
+
+The published values live in ``data/*.csv``, each row citing the paper file, the table
+(or section) and the cell. :func:`run_validation` runs each model once at the base
+condition and returns one row per case: published, ours, relative error, tolerance, pass.
+:func:`shearer.validation.consistency.consistency_table` checks the published numbers
+against each other.
+
+>>> from shearer.validation import read_cases
+>>> cases = read_cases()
+>>> sorted(cases.model.unique())
+['cutting-arm', 'drum-loads', 'traction-swing', 'vertical-pitch']
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import pandas as pd
+
+from ..config.units import ureg
+from ..results import _atomic, write_csv
+from .cases import read_cases
+from .consistency import consistency_table
+from .ours import compute
+
+__all__ = ["consistency_table", "read_cases", "run_validation", "write_validation"]
+
+OUTPUT_COLUMNS = ["case", "source", "quantity", "published", "ours", "rel_error", "tolerance",
+                  "pass"]
+
+
+def _convert(value: float, unit: str, to: str) -> float:
+    if unit == to or not to:
+        return value
+    return float(ureg.Quantity(value, unit).to(to).magnitude)
+
+
+def judge(published: float, ours: float, tolerance: float, check: str) -> tuple[float, bool]:
+    """(relative error, pass) of one case; a missing value fails.
+
+    >>> judge(-0.2, -0.19, 0.1, "sign_rel")
+    (0.05, True)
+    >>> judge(-0.2, 0.19, 0.1, "sign_rel")[1], judge(-0.2, 0.19, 0.1, "rel")[1]
+    (False, False)
+    """
+    if ours is None or not math.isfinite(ours):
+        return float("nan"), False
+    rel = (ours - published) / abs(published) if published != 0 else float("inf")
+    ok = abs(rel) <= tolerance
+    if check == "sign_rel":
+        ok = ok and (ours > 0) == (published > 0)
+    return round(rel, 12), bool(ok)
+
+
+def run_validation(cases: pd.DataFrame | None = None, duration: float | None = None,
+                   progress=None) -> pd.DataFrame:
+    """One row per case: the output columns plus unit, description, note and error."""
+    cases = read_cases() if cases is None else cases
+    outcomes = compute(cases, duration, progress)
+    rows = []
+    for r, o in zip(cases.itertuples(), outcomes, strict=True):
+        ours, error = None, o.error
+        if o.value is not None:
+            try:
+                ours = _convert(o.value, o.unit, r.unit)
+            except Exception as exc:  # noqa: BLE001 - pint: incompatible units
+                error = f"cannot convert our {o.unit} to {r.unit}: {exc}"
+        rel, ok = judge(r.published, ours, r.tolerance, r.check)
+        rows.append({"case": r.case, "source": r.source, "quantity": r.quantity,
+                     "published": r.published, "ours": float("nan") if ours is None else ours,
+                     "rel_error": rel, "tolerance": r.tolerance, "pass": ok, "unit": r.unit,
+                     "check": r.check, "description": r.description, "note": r.note,
+                     "error": error})
+    return pd.DataFrame(rows)
+
+
+def write_validation(table: pd.DataFrame, out: Path,
+                     consistency: pd.DataFrame | None = None) -> dict[str, Path]:
+    """``out/validation.csv`` (the issue's columns, then unit and note) and
+    ``out/validation.html`` (cases and the consistency of the published numbers)."""
+    from .html import validation_html
+
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    consistency = consistency_table() if consistency is None else consistency
+    csv = write_csv(table[OUTPUT_COLUMNS + ["unit", "note", "error"]], out / "validation.csv")
+    text = validation_html(table, consistency)
+    html = _atomic(out / "validation.html", lambda tmp: Path(tmp).write_text(text, "utf-8"))
+    return {"csv": csv, "html": html}

@@ -75,8 +75,12 @@ class VerticalPitch:
         m, g, op, v = c.masses, c.geometry, c.operation, c.vertical
         eta = c.damping.loss_time
         k_arm = ranging_arm_stiffness(c.arm.modulus, v.arm_second_moment, g.p)
-        kd = self.shoe_stiffness(v.guide_shoe_load)
-        ks = self.shoe_stiffness(v.smooth_shoe_load)
+        # pitch angle lambda (001 Table 1): the shoes carry the weight component normal to
+        # the track, W cos(lambda) (the downhill component is the haulage's, not this
+        # plane's); the only way the pitch enters this model
+        cos_pitch = math.cos(op.pitch)
+        kd = self.shoe_stiffness(v.guide_shoe_load * cos_pitch)
+        ks = self.shoe_stiffness(v.smooth_shoe_load * cos_pitch)
         rods = self.rods()
         cl, _ = self.pin()
         tr = c.tie_rods

@@ -1,0 +1,135 @@
+import math
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from shearer.errors import ConfigError
+from shearer.validation import judge, read_cases, run_validation, write_validation
+from shearer.validation.cases import COLUMNS, case_files
+from shearer.validation.consistency import consistency_table
+
+PAPERS = Path(__file__).resolve().parents[2].parent / "shared" / "papers"
+PAPER_FILES = ("000_c1c659a3fc205515.txt", "001_f12735600ecbeec0.txt",
+               "002_b21e3076289ec13e.txt", "003_86b3d6a6d6a9e73d.txt",
+               "004_b050cfbeeb357ad9.txt")
+
+
+def _numbers_in(text: str) -> set[float]:
+    return {abs(float(m)) for m in re.findall(r"-?\d+(?:\.\d+)?", text)}
+
+
+def test_shipped_cases_cite_a_paper_and_the_number_is_printed_there():
+    cases = read_cases()
+    assert len(cases) >= 30 and cases.case.is_unique
+    for r in cases.itertuples():
+        paper = next((p for p in PAPER_FILES if r.source.startswith(p)), None)
+        assert paper is not None, f"{r.case}: source does not start with a paper file"
+        assert r.description and r.quantity
+        if PAPERS.is_dir():
+            assert abs(r.published) in _numbers_in((PAPERS / paper).read_text()), r.case
+    if not PAPERS.is_dir():
+        pytest.skip(f"paper copies not found at {PAPERS}; citations checked by file name only")
+
+
+def _write(path, rows, columns=COLUMNS):
+    pd.DataFrame(rows, columns=list(columns)).to_csv(path, index=False)
+    return path
+
+
+def _row(case="c", published="47.38", tolerance="1.0", check="rel", model="drum-loads",
+         target="traditional:3:x"):
+    return [case, "000_c1c659a3fc205515.txt Table 1", "load", published, "kN", tolerance,
+            check, model, target, "a sentence", ""]
+
+
+@pytest.mark.parametrize("row, message", [
+    (_row(published="lots"), "published must be a number"),
+    (_row(tolerance="-1"), "tolerance must be finite and >= 0"),
+    (_row(model="gearbox"), "model must be one of"),
+    (_row(check="close"), "check must be rel or sign_rel"),
+])
+def test_bad_case_table_names_file_row_and_reason(tmp_path, row, message):
+    path = _write(tmp_path / "bad.csv", [row])
+    with pytest.raises(ConfigError, match=message) as err:
+        read_cases([path])
+    assert "bad.csv" in str(err.value) and "row 2 (c)" in str(err.value)
+
+
+def test_missing_column_and_duplicate_ids(tmp_path):
+    path = _write(tmp_path / "m.csv", [_row()[:-1]], COLUMNS[:-1])
+    with pytest.raises(ConfigError, match="missing column"):
+        read_cases([path])
+    path = _write(tmp_path / "d.csv", [_row(), _row()])
+    with pytest.raises(ConfigError, match="duplicate case id"):
+        read_cases([path])
+
+
+def test_judge_checks_size_and_sign():
+    assert judge(10.0, 10.4, 0.05, "rel") == (pytest.approx(0.04), True)
+    assert judge(10.0, 10.6, 0.05, "rel")[1] is False
+    assert judge(-0.2, 0.2, 10.0, "rel")[1] is True      # size only
+    assert judge(-0.2, 0.2, 10.0, "sign_rel")[1] is False  # wrong sign
+    rel, ok = judge(1.0, float("nan"), 1.0, "rel")
+    assert math.isnan(rel) and not ok
+
+
+def test_run_validation_converts_units_and_judges(tmp_path):
+    from shearer.loads.config import LoadsConfig  # noqa: F401 - imported by the runner too
+
+    rows = [_row("load"), _row("walk-acc", "-0.185", "0.1", "sign_rel", "traction-swing",
+                               "x4:acc_mean")]
+    rows[1][4] = "mm/s^2"
+    res = run_validation(read_cases([_write(tmp_path / "c.csv", rows)]), duration=2.0)
+    assert list(res.case) == ["load", "walk-acc"]
+    from shearer.models.traction_swing import run as ts
+
+    summary = ts.run(ts.load("mg500-1130wd", None, {
+        "condition.traction_speed": "3 m/min", "condition.hardness": 3.0,
+        "operation.pitch": "0 deg", "simulation.duration": 2.0,
+        "simulation.steady_start": 0.5})).summary
+    acc = float(summary[summary.dof == "x4"].acc_mean.iloc[0])
+    assert res.ours.iloc[1] == pytest.approx(1000 * acc)  # m/s^2 -> mm/s^2
+    for r in res.itertuples(index=False):
+        assert r.rel_error == pytest.approx((r.ours - r.published) / abs(r.published))
+    paths = write_validation(res, tmp_path / "out")
+    out = pd.read_csv(paths["csv"])
+    assert list(out.columns[:8]) == ["case", "source", "quantity", "published", "ours",
+                                     "rel_error", "tolerance", "pass"]
+    html = paths["html"].read_text()
+    assert "walk-acc" in html and "Consistency of the published numbers" in html
+    assert "<script" not in html  # no figures: no plotly.js
+
+
+def test_consistency_ratio_is_the_narrow_band_identity():
+    t = consistency_table()
+    src = pd.read_csv(Path(case_files()[0]).parent / "consistency.csv")
+    assert len(t) == len(src) >= 4
+    to_si = {"mm": 1e-3, "rad": 1.0, "mm/s^2": 1e-3, "rad/s^2": 1.0}
+    for r, s in zip(t.itertuples(), src.itertuples(), strict=True):
+        a = (2 * math.pi * s.frequency) ** 2 * s.x_amplitude * to_si[s.x_unit]
+        assert r.ratio == pytest.approx(a / (s.a_amplitude * to_si[s.a_unit]), rel=1e-9)
+        assert r.consistent == (0.5 <= r.ratio <= 2.0)
+
+
+def _cli(*args):
+    return subprocess.run([sys.executable, "-m", "shearer.cli", "validate", *args],
+                          capture_output=True, text=True, timeout=120,
+                          env={"COLUMNS": "200", "PATH": "/usr/bin:/bin"})
+
+
+def test_validate_exit_codes(tmp_path):
+    good = _write(tmp_path / "good.csv", [_row("ok")])
+    bad = _write(tmp_path / "bad.csv", [_row("off", published="1e6", tolerance="0.01")])
+    broken = _write(tmp_path / "broken.csv", [_row("x", model="gearbox")])
+    r = _cli("--cases", str(good), "--out", str(tmp_path / "o"))
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "1 of 1 cases pass" in r.stdout
+    assert (tmp_path / "o" / "validation.html").exists()
+    r = _cli("--cases", str(good), "--cases", str(bad))
+    assert r.returncode == 1 and "1 of 2 cases pass" in r.stdout and "FAIL" in r.stdout
+    r = _cli("--cases", str(broken))
+    assert r.returncode == 2 and "broken.csv" in r.stderr and "Traceback" not in r.stderr

@@ -59,6 +59,15 @@ Reconstruction decisions:
   paper's support enters Eq. (2) as a linear spring ``1/2 k y^2`` with k at the shoe's
   (static) normal load.
 
+* **Plausibility check (issue 5 calibration).** The values below look stiff for the 8.76 Hz
+  walking-box frequency of 001 Table 7, so the reconstruction was re-checked: the unit is
+  N/m; the law is the MB/Jiang-Zheng integral above; in the dimensionless form
+  (G* = G/sqrt(A_a), a* = a/A_a, K* = K/(E* sqrt(A_a)), P* = P/(E* A_a)) the nominal area
+  cancels, so no area scaling was lost. No error found; the law is kept. Fractal theory
+  gives 1e9-1e11 N/m for a 188 kN steel joint except right at the elastic-plastic onset
+  (a knife edge). The walking box's frequency in the model is that of the machine mode it
+  moves in (docs/models/vertical_pitch.md), not of its local mode on the shoe.
+
 Typical values, steel on steel (E = 2.1e11 Pa, nu = 0.3 for both bodies: E* = 1.154e11
 Pa; H = 2 GPa; psi from Wang-Komvopoulos), at the shearer's shoe loads
 (:func:`stiffness_for_load`, N/m):

@@ -78,8 +78,6 @@ def test_judge_checks_size_and_sign():
 
 
 def test_run_validation_converts_units_and_judges(tmp_path):
-    from shearer.loads.config import LoadsConfig  # noqa: F401 - imported by the runner too
-
     rows = [_row("load"), _row("walk-acc", "-0.185", "0.1", "sign_rel", "traction-swing",
                                "x4:acc_mean")]
     rows[1][4] = "mm/s^2"

@@ -50,7 +50,7 @@ def main(argv=None):
     best = math.inf
     for _ in range(3):
         t0 = time.perf_counter()
-        sol = solve(sys_, Newmark(max_abs=10.0), TimeGrid(dt=dt_, duration=T, save_every=10))
+        solve(sys_, Newmark(max_abs=10.0), TimeGrid(dt=dt_, duration=T, save_every=10))
         best = min(best, time.perf_counter() - t0)
 
     # accuracy on the scipy window

@@ -118,3 +118,35 @@ speed = "2:3:1"
     p.write_text("[study]\nkind = 'grid'\nbogus = 1\n")
     with pytest.raises(ConfigError, match="bogus"):
         StudyDefinition.from_toml(p)
+
+
+def test_categorical_variables_from_flags_and_toml(tmp_path):
+    import json
+
+    d = StudyDefinition.from_specs(["tie_rods.form=axial,bending", "speed=2,3"], kind="grid")
+    v = d.variables[0]
+    assert v.labels == ("axial", "bending") and v.values == (0.0, 1.0)
+    overs = [r.overrides for r in d.runs()]
+    assert [o["tie_rods.form"] for o in overs] == ["axial", "axial", "bending", "bending"]
+    assert [r.params["tie_rods.form"] for r in d.runs()] == [0.0, 0.0, 1.0, 1.0]
+    back = StudyDefinition.from_dict(json.loads(d.to_json()))
+    assert back == d and [r.run_id for r in back.runs()] == [r.run_id for r in d.runs()]
+
+    p = tmp_path / "s.toml"
+    p.write_text('[vary]\n"stochastic.enabled" = { values = [true, false] }\n'
+                 '"simulation.solver" = ["newmark", "hht"]\n[study]\nkind = "grid"\n')
+    d = StudyDefinition.from_toml(p)
+    assert [r.overrides["stochastic.enabled"] for r in d.runs()] == ["true"] * 2 + ["false"] * 2
+    assert {r.overrides["simulation.solver"] for r in d.runs()} == {"newmark", "hht"}
+
+
+def test_categorical_variable_errors():
+    with pytest.raises(ConfigError, match="Latin hypercube"):
+        StudyDefinition(kind="lhs", samples=3, variables=(
+            StudyDefinition.from_specs(["tie_rods.form=axial,bending"]).variables[0],))
+    with pytest.raises(ConfigError, match="twice"):
+        StudyDefinition.from_specs(["tie_rods.form=axial,axial"])
+    with pytest.raises(ConfigError, match="no unit"):
+        StudyDefinition.from_specs(["tie_rods.form[m]=axial,bending"])
+    with pytest.raises(ConfigError, match="numbers"):  # a range stays numeric
+        StudyDefinition.from_specs(["speed=2:fast:1"])

@@ -213,3 +213,18 @@ def test_unknown_python_model_is_a_config_error(tmp_path):
                                    model="python:shearer.no_such_module", preset="none")
     with pytest.raises(ConfigError, match="cannot use module"):
         run_study(d, tmp_path / "study", workers=1, progress=False)
+
+
+def test_categorical_variable_study(tmp_path):
+    """A string setting varied by name: each run gets its label, the table shows it and
+    the configuration really changed (the bending tie-rod form gives other statistics)."""
+    d = StudyDefinition.from_specs(["tie_rods.form=axial,bending"], base=BASE)
+    r = run_study(d, tmp_path, workers=1, progress=False)
+    assert (r.n_done, r.n_failed) == (2, 0)
+    t = r.table
+    assert list(t["tie_rods.form"].unique()) == ["axial", "bending"]
+    x6 = t[t.dof == "x6"].set_index("tie_rods.form").rms
+    assert x6["axial"] != x6["bending"]
+    assert np.array_equal(zarr.open_group(str(r.store), mode="r")["param_value"][:, 0],
+                          [0.0, 1.0])
+    pd.testing.assert_frame_equal(read_table(r.store), t)

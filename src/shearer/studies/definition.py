@@ -65,6 +65,11 @@ class Variable:
     the dotted configuration key, ``unit`` the unit the values are given in ("" for the
     configuration's SI default). Either ``values`` (single, grid) or ``low``/``high``
     (lhs) are set.
+
+    A *categorical* variable (a string or boolean setting such as ``tie_rods.form`` or
+    ``stochastic.enabled``) has ``labels``, the values given to the configuration, and
+    ``values`` = their positions 0, 1, ...: the study's numeric arrays hold the position,
+    the result tables the label.
     """
 
     name: str
@@ -73,12 +78,23 @@ class Variable:
     values: tuple[float, ...] = ()
     low: float | None = None
     high: float | None = None
+    labels: tuple[str, ...] = ()
 
     def override(self, value: float) -> Any:
+        if self.labels:
+            return self.labels[int(value)]
         return f"{value!r} {self.unit}" if self.unit else value
+
+    def label(self, value: float) -> Any:
+        """The value as it appears in result tables (the label of a categorical one)."""
+        if self.labels and not math.isnan(value):
+            return self.labels[int(value)]
+        return value
 
     def as_dict(self) -> dict:
         d: dict[str, Any] = {"name": self.name, "key": self.key, "unit": self.unit}
+        if self.labels:
+            d["labels"] = list(self.labels)
         if self.values:
             d["values"] = list(self.values)
         if self.low is not None:
@@ -128,6 +144,9 @@ class StudyDefinition:
             if not self.samples or self.samples < 1:
                 raise ConfigError("a Latin hypercube needs samples >= 1", key="study.samples")
             for v in self.variables:
+                if v.labels:
+                    raise ConfigError(f"{v.name}: a categorical variable cannot be sampled "
+                                      "by a Latin hypercube (use kind grid)", key="study.vary")
                 if v.low is None or v.high is None or not v.high > v.low:
                     raise ConfigError(f"{v.name}: a Latin hypercube needs a range "
                                       "low:high with high > low", key="study.vary")
@@ -209,7 +228,8 @@ class StudyDefinition:
             variables.append(Variable(name=spec["name"], key=spec["key"],
                                       unit=spec.get("unit", ""),
                                       values=tuple(_round(x) for x in spec.get("values", ())),
-                                      low=spec.get("low"), high=spec.get("high")))
+                                      low=spec.get("low"), high=spec.get("high"),
+                                      labels=tuple(spec.get("labels", ()))))
         kind = st.get("kind")
         if kind is None:
             kind = ("lhs" if st.get("samples") else "monte-carlo" if not variables
@@ -334,17 +354,51 @@ def _range_values(start: float, stop: float, step: float, spec: str) -> tuple[fl
     return tuple(_round(start + step * k) for k in range(n))
 
 
+def _is_number(text: Any) -> bool:
+    if isinstance(text, bool):
+        return False
+    try:
+        float(text)
+    except (TypeError, ValueError):
+        return False
+    return True
+
+
+def categorical(name: str, key: str, unit: str, items, where: str) -> Variable:
+    """A variable over non-numeric settings: ``items`` are strings or booleans (TOML
+    ``true``/``false`` become ``"true"``/``"false"``, which the settings parse back)."""
+    labels = []
+    for x in items:
+        text = str(x).lower() if isinstance(x, bool) else str(x).strip()
+        if not text:
+            raise ConfigError("an empty value", key=where)
+        labels.append(text)
+    if unit:
+        raise ConfigError(f"{name}: non-numeric values take no unit", key=where)
+    if len(set(labels)) != len(labels):
+        raise ConfigError(f"{name}: a value is given twice ({', '.join(labels)})", key=where)
+    return Variable(name, key, unit, values=tuple(float(i) for i in range(len(labels))),
+                    labels=tuple(labels))
+
+
 def parse_vary(spec: str) -> Variable:
-    """``NAME[unit]=start:stop:step``, ``NAME=v1,v2,...`` or ``NAME=low:high``."""
+    """``NAME[unit]=start:stop:step``, ``NAME=v1,v2,...`` or ``NAME=low:high``; a list of
+    non-numeric values (``tie_rods.form=axial,bending``) makes a categorical variable."""
     try:
         name, rng = spec.split("=", 1)
     except ValueError:
         raise ConfigError(f"expected NAME=start:stop:step (got {spec!r})",
                           file="command line", key="--vary") from None
     name, key, unit = _resolve(name, None)
+    items = rng.split(",")
+    if ":" not in rng and not all(_is_number(x) for x in items):
+        try:
+            return categorical(name, key, unit, items, "--vary")
+        except ConfigError as exc:
+            raise ConfigError(exc.reason, file="command line", key="--vary") from None
     try:
         if "," in rng:
-            return Variable(name, key, unit, values=tuple(_round(x) for x in rng.split(",")))
+            return Variable(name, key, unit, values=tuple(_round(x) for x in items))
         parts = [float(x) for x in rng.split(":")]
     except ValueError:
         raise ConfigError(f"expected numbers in {spec!r}", file="command line",
@@ -377,7 +431,12 @@ def _variable_from_table(name: str, spec: Any) -> Variable:
         col, key, unit = _resolve(name, spec.get("unit"))
     try:
         if "values" in spec:
-            return Variable(col, key, unit, values=tuple(_round(x) for x in spec["values"]))
+            vals = spec["values"]
+            if not isinstance(vals, list) or not vals:
+                raise ConfigError("values: a non-empty list", key=f"vary.{name}.values")
+            if not all(_is_number(x) for x in vals):
+                return categorical(col, key, unit, vals, f"vary.{name}.values")
+            return Variable(col, key, unit, values=tuple(_round(x) for x in vals))
         if "start" in spec:
             vals = _range_values(float(spec["start"]), float(spec["stop"]),
                                  float(spec["step"]), f"vary.{name}")

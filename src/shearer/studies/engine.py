@@ -240,12 +240,18 @@ def read_table(store: str | Path) -> pd.DataFrame:
     dofs = [str(d) for d in root["dof"][:]]
     units = [str(u) for u in root["unit"][:]]
     stats = [str(s) for s in root["statistic"][:]]
+    variables = {v.name: v for v in
+                 StudyDefinition.from_dict(json.loads(root.attrs["study_definition"])).variables}
+
+    def shown(p, x):  # categorical variables: the label, not the position
+        return variables[p].label(x) if p in variables else x
+
     rows = []
     for i in range(len(ids)):
         if status[i] == PENDING:
             continue
         head = {"run_index": i, "run_id": str(ids[i]),
-                **{p: pv[i, j] for j, p in enumerate(P)},
+                **{p: shown(p, pv[i, j]) for j, p in enumerate(P)},
                 "status": STATUS_NAMES[int(status[i])], "error": str(err[i])}
         if status[i] == DONE:
             s = root["summary"][i]

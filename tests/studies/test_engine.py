@@ -228,3 +228,20 @@ def test_categorical_variable_study(tmp_path):
     assert np.array_equal(zarr.open_group(str(r.store), mode="r")["param_value"][:, 0],
                           [0.0, 1.0])
     pd.testing.assert_frame_equal(read_table(r.store), t)
+
+
+def test_workers_start_without_dask_trim_threshold(tmp_path, monkeypatch):
+    """dask's nanny writes its pre-spawn variables into this process's os.environ and
+    leaves them there, so a cluster started earlier leaves MALLOC_TRIM_THRESHOLD_=65536
+    behind (runs took 1.6 s instead of 1.0 s with it). The study's workers must still start
+    without it, keep dask's thread caps, and the caller's environment comes back as it was."""
+    monkeypatch.setenv("MALLOC_TRIM_THRESHOLD_", "65536")  # what an earlier cluster leaves
+    monkeypatch.delenv("OMP_NUM_THREADS", raising=False)
+    before = dict(os.environ)
+    d = StudyDefinition.from_specs(["fault.report_env=MALLOC_TRIM_THRESHOLD_,OMP_NUM_THREADS"],
+                                   model="python:shearer.studies._faults", preset="none")
+    res = run_study(d, tmp_path / "study", workers=1, progress=False)
+    seen = res.table.set_index("fault.report_env")["mean"]
+    assert seen["MALLOC_TRIM_THRESHOLD_"] == 0.0
+    assert seen["OMP_NUM_THREADS"] == 1.0
+    assert dict(os.environ) == before

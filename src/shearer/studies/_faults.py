@@ -4,7 +4,8 @@ overrides, and a switch that kills the worker process on the first attempt of a 
 
 Overrides: ``fault.x`` (float, the result), ``fault.crash_marker`` (path): when given and the file
 does not exist yet, the run creates it and ends its process with ``os._exit`` -- a worker
-dying mid-run; the retry finds the file and completes.
+dying mid-run; the retry finds the file and completes. ``fault.report_env`` (a variable
+name): the result is 1 when the worker's environment has it, else 0.
 """
 
 from __future__ import annotations
@@ -45,4 +46,6 @@ def run(loaded: _Loaded) -> _Result:
         Path(marker).write_text("crashed once")
         os._exit(3)  # the worker process dies mid-run
     x = float(loaded.overrides.get("fault.x", 0.0))
+    if loaded.overrides.get("fault.report_env"):  # 1 where the worker has the variable
+        x = float(str(loaded.overrides["fault.report_env"]) in os.environ)
     return _Result(pd.DataFrame([{"dof": "x", "unit": "m", "mean": x, "rms": abs(x)}]))

@@ -304,15 +304,31 @@ def _client(workers: int | None, scheduler: str | None, n_tasks: int):
     n = workers or max(1, min(os.cpu_count() or 1, n_tasks))
     # dask's nanny starts workers with MALLOC_TRIM_THRESHOLD_=65536, which makes glibc
     # return memory to the OS after every large free: a run allocates and frees its
-    # (time x dof) arrays many times and took 1.5 s instead of 1.0 s (measured,
+    # (time x dof) arrays many times and took 1.6 s instead of 1.0 s (measured,
     # docs/studies.md). Keep dask's thread caps, leave the trim threshold to glibc.
     environ = dict(dask.config.get("distributed.nanny.pre-spawn-environ", {}))
-    environ.pop("MALLOC_TRIM_THRESHOLD_", None)
-    with dask.config.set({"distributed.nanny.pre-spawn-environ": environ}), \
-            LocalCluster(n_workers=n, threads_per_worker=1, processes=True, host="127.0.0.1",
-                         dashboard_address=None, silence_logs=logging.ERROR) as cluster, \
-            Client(cluster, set_as_default=False) as client:
-        yield client
+    trim = environ.pop("MALLOC_TRIM_THRESHOLD_", None)
+    # The nanny applies its pre-spawn variables with os.environ.update() in *this*
+    # process and never undoes it, so any earlier cluster of the process (another study,
+    # a user's LocalCluster) leaves the trim threshold in os.environ, where the workers
+    # inherit it. Hide dask's value while our cluster lives (respawned workers too) and
+    # give the caller back its environment as it was.
+    saved = {k: os.environ.get(k) for k in {*environ, "MALLOC_TRIM_THRESHOLD_"}}
+    if trim is not None and os.environ.get("MALLOC_TRIM_THRESHOLD_") == str(trim):
+        del os.environ["MALLOC_TRIM_THRESHOLD_"]
+    try:
+        with dask.config.set({"distributed.nanny.pre-spawn-environ": environ}), \
+                LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                             host="127.0.0.1", dashboard_address=None,
+                             silence_logs=logging.ERROR) as cluster, \
+                Client(cluster, set_as_default=False) as client:
+            yield client
+    finally:
+        for k, v in saved.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
 
 
 class _Progress:

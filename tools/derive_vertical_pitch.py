@@ -13,9 +13,39 @@ The energies are those of Eq. (1)-(3) with the garbled terms reconstructed; two 
   ``y3 + y7 - y6 + (l/2)(eta_y3 + eta_y7)``.
 * ``printed=False`` (default of the generated functions): the resolution documented in
   ``docs/models/vertical_pitch_matrices.md``: the lift angle is measured from the traction
-  axis (drum vertical velocity ``y' + p beta' cos(alpha)``) and each tie bar is two spans of
+  axis (drum vertical velocity ``y' + p beta' cos(alpha)``); each tie bar is two spans of
   stiffness ``2 k`` (front traction part - body, rear traction part - body), so that no
-  internal element stretches under a rigid vertical translation.
+  internal element stretches under a rigid vertical translation; and the tie-bar lever on
+  the traction-part pitch is ``-a/2`` for the upper bars (cms, cks) and ``+a/2`` for the
+  lower bars (cmx, ckx), a the distance between upper and lower bars (Table 1), as in
+  Eq. (5)-(8) (decision R3, below).
+
+Tie-bar lever (R3). Eq. (2)-(3) print ``y3 + (l_b/2) eta_y3 + ...`` with l_b the clamping
+length of bar b (Table 2), Eq. (5)-(8) ``y3 + (a/2) eta_y3 + ...`` for the same bars. The
+resolved variant uses ``s_b a/2`` with s_b = -1 upper, +1 lower, because:
+
+* ``a`` (Table 1, "distance between upper and lower hydraulic tie bars") is otherwise
+  used nowhere, and the four bars differ in height: a bar row at height +-a/2 about the
+  traction part's centre is the only lever Table 1 defines for them. A clamping length
+  is a property of the bar (it sets its stiffness, Eq. 5-8), not a position on the
+  traction part, and l_b/2 = 1.73-3.04 m would put the joint beyond the end of a 2.5 m
+  traction part.
+* Rigid-body kinematics: a pitch eta (drum end up) moves an anchor at height z above the
+  centre by ``-z eta`` along the bar, towards the body for an upper anchor (the upper
+  bar shortens) and away for a lower one (it lengthens): the two rows form a couple,
+  rotational stiffness ``sum 2 k_b (a/2)^2`` (the standard bolted-joint / clamped-flange
+  rocking stiffness), whatever the heave. With the same lever on every bar (the print,
+  ``+a/2`` or ``+l_b/2``) the bars only constrain ``y3 + h eta_y3 - y6``, so the pitch
+  about the point at h is held only by the differences of the levers.
+* The sister model of the same machine (000 Eq. 16-19, the same four rods, lever j/2)
+  prints one sign in the rod elongation but a stiffness matrix whose entries split the
+  rods by height (upper with one sign, lower with the other; ``contact/tie_rod.py``),
+  upper -1, lower +1: the same convention here.
+
+As in the paper, one stiffness per bar acts on one scalar ``y3 - y6 + s_b (a/2) eta_y3``
+(heave shears the bar, pitch stretches it; the paper adds them), so unequal upper and
+lower bars couple heave and pitch by ``a (k_cmx + k_ckx - k_cms - k_cks)`` per span pair.
+The printed variant keeps ``+l_b/2`` on every bar.
 
 ``energies()`` returns the sympy expressions, so that tests can check the generated file.
 """
@@ -39,11 +69,14 @@ DOF_NAMES = ("beta1", "y2", "y3", "eta_y3", "y5", "y6", "y7", "eta_y7", "y8", "y
 
 MASSES = ("m1", "m2", "m3", "m5", "m6", "m7", "m8", "m10", "m11", "m12", "m13")
 INERTIAS = ("I_y3", "I_y7")
-LENGTHS = ("p", "r", "l_cms", "l_cmx", "l_cks", "l_ckx", "d_y2", "d_y10")
+LENGTHS = ("p", "r", "l_cms", "l_cmx", "l_cks", "l_ckx", "a", "d_y2", "d_y10")
 ANGLES = ("alpha1", "alpha11")
 ELEMENTS = ("y2", "y10", "qby", "hby", "zy5", "zy8", "zy12", "zy13", "qpy", "hpy", "qdy",
             "hdy", "cms", "cmx", "cks", "ckx")
 BARS = ("cms", "cmx", "cks", "ckx")
+#: sign of the tie-bar lever a/2 on the traction-part pitch (resolved variant, R3): upper
+#: bars (s) -1, lower bars (x) +1
+BAR_LEVER_SIGN = {"cms": -1, "cks": -1, "cmx": 1, "ckx": 1}
 #: every parameter symbol (the fields of VerticalPitchParameters)
 PARAM_NAMES = (MASSES + INERTIAS + LENGTHS + ANGLES + tuple(f"k_{e}" for e in ELEMENTS)
                + tuple(f"c_{e}" for e in ELEMENTS))
@@ -103,7 +136,8 @@ def elongations(printed: bool = False, flank_front=1, flank_rear=1):
     add("zy12", "k_zy12", "c_zy12", Q["y12"] - Q["y3"])
     add("qdy", "k_qdy", "c_qdy", Q["y12"])
     for b in BARS:
-        h = P[f"l_{b}"] / 2
+        # printed: lever l_b/2 on every bar (Eq. 2); resolved: -a/2 upper, +a/2 lower (R3)
+        h = P[f"l_{b}"] / 2 if printed else BAR_LEVER_SIGN[b] * P["a"] / 2
         front = Q["y3"] + h * Q["eta_y3"]
         rear = Q["y7"] + h * Q["eta_y7"]
         if printed:

@@ -55,7 +55,7 @@ def random_params(seed: int) -> VerticalPitchParameters:
 BASE = dict(
     m1=1.0, m2=2.0, m3=3.0, m5=5.0, m6=6.0, m7=7.0, m8=8.0, m10=10.0, m11=11.0, m12=12.0,
     m13=13.0, I_y3=30.0, I_y7=70.0, p=2.0, r=4.0, l_cms=6.0, l_cmx=4.0, l_cks=2.0,
-    l_ckx=8.0, d_y2=0.01, d_y10=0.02, alpha1=math.pi / 6, alpha11=-math.pi / 3,
+    l_ckx=8.0, a=3.0, d_y2=0.01, d_y10=0.02, alpha1=math.pi / 6, alpha11=-math.pi / 3,
     k_y2=100.0, k_y10=200.0, k_qby=10.0, k_hby=20.0, k_zy5=5.0, k_zy8=8.0, k_zy12=12.0,
     k_zy13=13.0, k_qpy=50.0, k_hpy=80.0, k_qdy=120.0, k_hdy=130.0, k_cms=1.0, k_cmx=2.0,
     k_cks=4.0, k_ckx=8.0,
@@ -218,19 +218,59 @@ def test_printed_K_has_a_counter_pitch_mechanism(seed):
     assert v @ stiffness_matrix(par) @ v > 0.1
 
 
-def test_resolved_bar_spans_condense_to_one_bar_between_the_traction_parts():
+@pytest.mark.parametrize("bar, sign", [("cms", -1.0), ("cks", -1.0), ("cmx", 1.0),
+                                       ("ckx", 1.0)])
+def test_resolved_bar_spans_condense_to_one_bar_between_the_traction_parts(bar, sign):
     """Two spans of 2 k, condensed through a massless body, are one spring k stretching by
-    (y3 + l/2 eta_y3) - (y7 + l/2 eta_y7)."""
+    (y3 + s a/2 eta_y3) - (y7 + s a/2 eta_y7), s = -1 for the upper bars, +1 for the lower
+    (decision R3); the clamping length does not enter the lever."""
     only = {n: 0.0 for n in FIELDS if n.startswith("k_")}
-    par = dataclasses.replace(P, **{**only, "k_cms": 3.0})
+    par = dataclasses.replace(P, **{**only, f"k_{bar}": 3.0})
     K = stiffness_matrix(par)
     b = IX["y6"]
     rest = [i for i in range(13) if i != b]
     Kc = K[np.ix_(rest, rest)] - np.outer(K[rest, b], K[b, rest]) / K[b, b]
     a = np.zeros(13)
-    a[IX["y3"]], a[IX["eta_y3"]] = 1.0, par.l_cms / 2
-    a[IX["y7"]], a[IX["eta_y7"]] = -1.0, -par.l_cms / 2
+    a[IX["y3"]], a[IX["eta_y3"]] = 1.0, sign * par.a / 2
+    a[IX["y7"]], a[IX["eta_y7"]] = -1.0, -sign * par.a / 2
     np.testing.assert_allclose(Kc, 3.0 * np.outer(a[rest], a[rest]), atol=1e-12)
+    longer = dataclasses.replace(par, **{f"l_{bar}": 2.5 * getattr(par, f"l_{bar}")})
+    np.testing.assert_array_equal(stiffness_matrix(longer), K)
+
+
+def test_resolved_bar_rows_form_a_couple_on_the_traction_part_pitch():
+    """Upper and lower bars at -+a/2: with equal upper and lower stiffnesses a pitch of a
+    traction part stretches them oppositely, so the bars add sum 2 k (a/2)^2 of pitch
+    stiffness and no heave-pitch coupling, and the pitch about any point of the traction
+    part is restrained by the bars. The printed levers (+l_b/2 on every bar) instead leave
+    the pitch about the point at l/2 free whenever the four l_b are equal."""
+    only = {n: 0.0 for n in FIELDS if n.startswith("k_")}
+    k = {"k_cms": 2.0, "k_cmx": 2.0, "k_cks": 5.0, "k_ckx": 5.0}
+    par = dataclasses.replace(P, **{**only, **k})
+    K = stiffness_matrix(par)
+    y3, e3, y7, e7 = (IX[n] for n in ("y3", "eta_y3", "y7", "eta_y7"))
+    assert K[e3, e3] == pytest.approx(2 * 14.0 * (par.a / 2) ** 2)
+    assert K[e7, e7] == pytest.approx(2 * 14.0 * (par.a / 2) ** 2)
+    assert K[y3, e3] == pytest.approx(0.0, abs=1e-12)
+    assert K[y7, e7] == pytest.approx(0.0, abs=1e-12)
+    for h in (-3.0, -0.5, 0.0, 1.0, 4.0):  # pitch about the point at h from the centre
+        v = np.zeros(13)
+        v[e3], v[y3] = 1.0, -h
+        assert v @ K @ v >= 2 * 14.0 * (par.a / 2) ** 2 - 1e-9
+    same = dataclasses.replace(par, l_cms=4.0, l_cmx=4.0, l_cks=4.0, l_ckx=4.0)
+    v = np.zeros(13)
+    v[e3], v[y3] = 1.0, -2.0  # y3 + (l/2) eta_y3 = 0
+    assert v @ stiffness_matrix(same, printed=True) @ v == pytest.approx(0.0, abs=1e-12)
+
+
+def test_resolved_bar_heave_pitch_coupling_sign():
+    """Unequal bars: K(y3, eta_y3) from the bars is a (k_cmx + k_ckx - k_cms - k_cks) (two
+    spans of 2 k with levers -+a/2), lower bars positive (the 000 sign convention)."""
+    only = {n: 0.0 for n in FIELDS if n.startswith("k_")}
+    par = dataclasses.replace(P, **{**only, "k_cmx": 3.0, "k_cms": 1.0})
+    K = stiffness_matrix(par)
+    assert K[IX["y3"], IX["eta_y3"]] == pytest.approx(par.a * (3.0 - 1.0))
+    assert K[IX["y7"], IX["eta_y7"]] == pytest.approx(par.a * (3.0 - 1.0))
 
 
 # --- hand-computed entries for BASE ------------------------------------------------------------
@@ -256,12 +296,13 @@ def test_hand_computed_stiffness_entries():
     # printed: k_qby + k_zy5 + k_zy12 + S = 10 + 5 + 12 + 15
     assert Kp[y3, y3] == pytest.approx(42.0)
     assert Kr[y3, y3] == pytest.approx(57.0)  # bars twice (two spans of 2 k)
-    # eta_y3: k_qby r^2/4 + sum k l^2/4 = 40 + 149; resolved 40 + 298
+    # eta_y3: k_qby r^2/4 + sum k l^2/4 = 40 + 149; resolved (levers -+a/2, a = 3, two
+    # spans of 2 k): 40 + 2 * 15 * 1.5^2 = 107.5
     assert Kp[e3, e3] == pytest.approx(189.0)
-    assert Kr[e3, e3] == pytest.approx(338.0)
-    # y3-eta_y3: k_qby r/2 + sum k l/2 = 20 + 43; resolved 20 + 86
+    assert Kr[e3, e3] == pytest.approx(107.5)
+    # y3-eta_y3: k_qby r/2 + sum k l/2 = 20 + 43; resolved 20 + 2 * 1.5 * (-1 + 2 - 4 + 8)
     assert Kp[y3, e3] == pytest.approx(63.0)
-    assert Kr[y3, e3] == pytest.approx(106.0)
+    assert Kr[y3, e3] == pytest.approx(35.0)
     assert Kp[y6, y6] == pytest.approx(15.0) and Kr[y6, y6] == pytest.approx(60.0)
     assert Kp[y3, y7] == pytest.approx(15.0) and Kr[y3, y7] == 0.0
     assert Kp[e3, e7] == pytest.approx(149.0) and Kr[e3, e7] == 0.0

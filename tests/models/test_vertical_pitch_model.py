@@ -76,16 +76,24 @@ def test_short_run_pins_bear(vp):
 
 
 def test_calibrated_modes_match_table7(vp):
-    """The calibrated J puts the front drum-arm swing mode at 14.24 Hz; the lowest mode in
-    which the front walking box moves is within 5 % of 8.76 Hz (001 Table 7). The simulated
-    spectra do not meet the targets (they lock onto the 9.6 Hz drum-load harmonic; see the
+    """The calibrated J puts the front drum-arm swing mode at 14.24 Hz and the calibrated
+    traction-part joints (support_traction = walking_traction) the front-end heave mode,
+    the mode with the largest walking-box share, at 8.76 Hz (001 Table 7). The simulated
+    spectra do not meet the targets (they lock onto the 9.6 Hz drum-load line; see the
     note), which is why this test is about the modes."""
-    from shearer.models.vertical_pitch.calibration import TABLE7, calibrate_arm, mode_frequency
+    from shearer.models.vertical_pitch.calibration import (
+        TABLE7,
+        calibrate_arm,
+        calibrate_supports,
+        mode_frequency,
+    )
 
+    v = vp.config.vertical
+    assert v.walking_traction == v.support_traction
     assert mode_frequency(vp, "beta1") == pytest.approx(TABLE7["y2"], rel=0.005)
-    assert mode_frequency(vp, "y12") == pytest.approx(TABLE7["y12"], rel=0.05)
-    J = vp.config.vertical.arm_second_moment
-    assert calibrate_arm(vp) == pytest.approx(J, rel=0.01)  # the preset holds the fit
+    assert mode_frequency(vp, "y12") == pytest.approx(TABLE7["y12"], rel=0.005)
+    assert calibrate_arm(vp) == pytest.approx(v.arm_second_moment, rel=0.01)  # the preset
+    assert calibrate_supports(vp) == pytest.approx(v.walking_traction, rel=0.01)  # holds fits
 
 
 def test_zero_clearance_linear_limit_matches_modes():

@@ -2,16 +2,20 @@
 front rocker-arm and front walking-box accelerations, 14.24 Hz and 8.76 Hz measured at
 v = 3 m/min, f = 3, pitch 0). Values and the outcome: ``docs/models/vertical_pitch.md``.
 
-* ``vertical.arm_second_moment`` (assumed before): J such that the front drum-arm swing
-  mode (the mode below ``FMAX`` with the largest kinetic-energy share of beta1) is at
-  14.24 Hz (:func:`calibrate_arm`, brentq on the linearised model).
-* The walking box has no free parameter left to fit: with the fractal shoe stiffness of
-  Eq. (15)-(18) (1.9e10 N/m) it moves with its traction part, and the lowest mode in which
-  it moves (the machine's heave-pitch mode, :func:`mode_frequency` of y12) is at 8.75 Hz
-  with the assumed values, 0.1 % from 8.76 Hz.
-* The *simulated* accelerations (:func:`simulated_dominant`) are locked onto the
-  harmonics of the drum-load (multiples of 32/60 Hz); y2 and y12 both peak at the strong
-  18th harmonic, 9.60 Hz -- see the note.
+* ``vertical.arm_second_moment``: J such that the front drum-arm swing mode (the mode
+  below ``FMAX`` with the largest kinetic-energy share of beta1) is at 14.24 Hz
+  (:func:`calibrate_arm`, brentq on the linearised model; Table 7 gives the rocker arm's
+  acceleration in rad/s^2, an angular quantity).
+* ``vertical.support_traction`` = ``vertical.walking_traction`` (assumed 1e9 N/m before):
+  k such that the front-end heave mode (largest y12 share below ``FMAX``) is at 8.76 Hz
+  (:func:`calibrate_supports`). With the tie-bar levers -+a/2 (decision R3 of
+  ``docs/models/vertical_pitch_matrices.md``) the traction parts are stiff in pitch and the
+  former 8.75 Hz heave-pitch mode (an artefact of the equal levers l_b/2) is gone; with
+  1e9 N/m joints the walking box had no mode below 30 Hz. The two fits are alternated to
+  convergence (they interact by < 1 %).
+* The *simulated* accelerations (:func:`simulated_dominant`) are locked onto the lines of
+  the drum load (multiples of 32/60 Hz); y2 and y12 both peak at the strong 18th line,
+  9.60 Hz -- see the note.
 """
 
 from __future__ import annotations
@@ -56,6 +60,18 @@ def calibrate_arm(model: VerticalPitch, target: float = TABLE7["y2"],
     def g(log_j):
         return mode_frequency(with_vertical(model, arm_second_moment=float(np.exp(log_j))),
                               "beta1") - target
+    return float(np.exp(brentq(g, np.log(bounds[0]), np.log(bounds[1]), xtol=1e-6)))
+
+
+def calibrate_supports(model: VerticalPitch, target: float = TABLE7["y12"],
+                       bounds=(1e7, 5e8)) -> float:
+    """k (N/m) of the traction part - walking box and - support part joints (k_zy12 =
+    k_zy5, ``walking_traction`` = ``support_traction``) putting the front-end heave mode
+    (largest y12 share below ``FMAX``) at target Hz."""
+    def g(log_k):
+        k = float(np.exp(log_k))
+        return mode_frequency(with_vertical(model, walking_traction=k, support_traction=k),
+                              "y12") - target
     return float(np.exp(brentq(g, np.log(bounds[0]), np.log(bounds[1]), xtol=1e-6)))
 
 

@@ -67,10 +67,11 @@ class VerticalPitchParameters:
     # lengths, m
     p: float  #: rocker arm centre of gravity to drum centre (massless front section)
     r: float  #: length of the traction part; the rocker-arm pin lever is r/2
-    l_cms: float  #: clamping length, tie bar, mining side, top (Table 2: 6.080); lever l/2
+    l_cms: float  #: clamping length, tie bar, mining side, top (Table 2: 6.080); printed lever
     l_cmx: float  #: clamping length, tie bar, mining side, bottom (Table 2: 3.460)
     l_cks: float  #: clamping length, tie bar, goaf side, top (Table 2: 4.370)
     l_ckx: float  #: clamping length, tie bar, goaf side, bottom (Table 2: 3.460)
+    a: float  #: distance between upper and lower tie bars (Table 1); resolved lever -+a/2
     d_y2: float  #: front rocker arm pin clearance, 2 (R_qy - R_yb) (Eq. 9)
     d_y10: float  #: rear rocker arm pin clearance (Eq. 9)
     # angles, rad
@@ -117,7 +118,8 @@ class VerticalPitchParameters:
             if isinstance(v, bool) or not isinstance(v, Real) or not math.isfinite(v):
                 raise ValueError(f"{f.name} must be a finite number, got {v!r}")
         positive = ["m1", "m2", "m3", "m5", "m6", "m7", "m8", "m10", "m11", "m12", "m13",
-                    "I_y3", "I_y7", "p", "r", "l_cms", "l_cmx", "l_cks", "l_ckx"]
+                    "I_y3", "I_y7", "p", "r", "l_cms", "l_cmx", "l_cks", "l_ckx",
+                    "a"]
         for name in positive:
             if getattr(self, name) <= 0:
                 raise ValueError(f"{name} must be > 0")

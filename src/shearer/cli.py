@@ -417,7 +417,7 @@ def sweep_vertical_pitch(
     duration: Annotated[float | None, typer.Option(help="simulated time per run, s")] = None,
     preset: Annotated[str | None, typer.Option(help="preset name")] = None,
 ):
-    """Sweeps of the vertical-pitch model (001 Fig. 8; model not yet calibrated)."""
+    """Sweeps of the vertical-pitch model (001 Fig. 8; modes calibrated to Table 7)."""
     _sweep("vertical-pitch", out, vary, study, kind, samples, seeds, workers, scheduler,
            keep_histories, resume, duration, preset)
 

@@ -372,7 +372,8 @@ def _sweep(model: str, out: Path | None, vary, study, kind, samples, seeds, work
 
 _SWEEP_HELP = ("NAME=start:stop:step, NAME=v1,v2 or NAME=low:high (Latin hypercube); NAME: "
                "speed (m/min), hardness, pitch (deg) or any dotted preset key, "
-               "NAME[unit]=... for its unit; repeat for several")
+               "NAME[unit]=... for its unit; non-numeric values (tie_rods.form=axial,bending) "
+               "vary a string or boolean setting; repeat for several")
 
 
 @sweep_app.command("traction-swing")

@@ -1,5 +1,5 @@
-"""Shared pieces of the machine-model benchmarks (vertical_pitch.py; traction_swing.py
-does the same inline): best-of-n timing of our compiled Newmark over the full record and
+"""Shared pieces of the machine-model benchmarks (traction_swing.py, vertical_pitch.py):
+best-of-n timing of our compiled Newmark over the full record and
 scipy LSODA on the same compiled force and nonlinear functions over a shorter window, at
 the accuracy our Newmark reaches on it (reference: our Newmark at dt/4)."""
 

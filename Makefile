@@ -34,7 +34,7 @@ validate: $(STAMP)
 	$(VENV)/bin/shearer validate --out results/validation
 
 lint: $(STAMP)
-	$(VENV)/bin/ruff check src tests benchmarks
+	$(VENV)/bin/ruff check src tests benchmarks tools
 
 bench: $(STAMP)
 	$(PY) benchmarks/integrators.py

@@ -5,10 +5,13 @@ the accuracy our Newmark reaches on it (reference: our Newmark at dt/4)."""
 
 from __future__ import annotations
 
+import argparse
 import datetime as dt
+import json
 import math
 import platform
 import time
+from pathlib import Path
 
 import numpy as np
 from scipy.integrate import solve_ivp
@@ -75,3 +78,36 @@ def lsoda_versus_newmark(sys_, dt_: float, Ts: float, settings=None) -> dict:
 def stamp() -> dict:
     return {"machine": platform.platform(),
             "date": dt.datetime.now(dt.UTC).isoformat(timespec="seconds")}
+
+
+def run_benchmark(model, name: str, settings=None, argv=None, dt_: float = 1e-4,
+                  T: float = 20.0) -> dict:
+    """The whole benchmark of a machine model (``model.loads(t)``, ``model.system(t,
+    loads)``): load precomputation timed apart, best-of-3 Newmark over ``T`` s, LSODA at
+    matched accuracy over ``--scipy-duration`` s scaled to ``T``; prints the ratio and
+    writes ``benchmarks/results/NAME.json``."""
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--scipy-duration", type=float, default=2.0)
+    args = ap.parse_args(argv)
+    t = np.arange(int(round(T / dt_)) + 1) * dt_
+    t0 = time.perf_counter()
+    loads = model.loads(t)
+    t_loads = time.perf_counter() - t0
+    sys_ = model.system(t, loads)
+    best = time_newmark(sys_, dt_, T, settings)
+    cmp_ = lsoda_versus_newmark(sys_, dt_, args.scipy_duration, settings)
+    lsoda_T = cmp_["lsoda_window_wall_s"] * T / args.scipy_duration
+    steps = int(round(T / dt_))
+    res = {"newmark_s_per_20s": best, "loads_s_per_20s": t_loads, "steps": steps,
+           "dt": dt_, **cmp_, "lsoda_s_per_20s_scaled": lsoda_T,
+           "ratio_lsoda": lsoda_T / best, **stamp()}
+    print(f"Newmark: {best:.3f} s per {T:g} s simulated ({steps} steps); loads "
+          f"{t_loads:.3f} s")
+    print(f"LSODA:   {lsoda_T:.1f} s per {T:g} s (scaled from {args.scipy_duration:g} s), "
+          f"ratio {lsoda_T / best:.0f}x, error {cmp_['lsoda_error']:.1e} vs ours "
+          f"{cmp_['newmark_error']:.1e}")
+    print(f"goal under 0.1 s per 20 s: {'MET' if best < 0.1 else 'NOT MET'}")
+    out = Path(__file__).parent / "results" / f"{name}.json"
+    out.write_text(json.dumps(res, indent=2) + "\n")
+    print(f"wrote {out}")
+    return res

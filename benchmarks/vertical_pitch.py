@@ -18,13 +18,8 @@ Prints the ratio and writes benchmarks/results/vertical_pitch.json. Goal (issue 
 
 from __future__ import annotations
 
-import argparse
-import json
-import time
-from pathlib import Path
-
 import numpy as np
-from machine_bench import lsoda_versus_newmark, stamp, time_newmark
+from machine_bench import run_benchmark
 
 from shearer.config.loader import load_config
 from shearer.models.vertical_pitch.config import VerticalPitchConfig
@@ -42,30 +37,8 @@ def build(duration: float = T, dt_: float = DT):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--scipy-duration", type=float, default=2.0)
-    args = ap.parse_args(argv)
-    model, t, _ = build()
-    t0 = time.perf_counter()
-    loads = model.loads(t)
-    t_loads = time.perf_counter() - t0
-    sys_ = model.system(t, loads)
-    settings = model.solver_settings()
-    best = time_newmark(sys_, DT, T, settings)
-    cmp_ = lsoda_versus_newmark(sys_, DT, args.scipy_duration, settings)
-    lsoda_20 = cmp_["lsoda_window_wall_s"] * T / args.scipy_duration
-    res = {"newmark_s_per_20s": best, "loads_s_per_20s": t_loads, "steps": int(T / DT),
-           "dt": DT, **cmp_, "lsoda_s_per_20s_scaled": lsoda_20,
-           "ratio_lsoda": lsoda_20 / best, **stamp()}
-    print(f"Newmark: {best:.3f} s per 20 s simulated ({int(T / DT)} steps); loads "
-          f"{t_loads:.3f} s")
-    print(f"LSODA:   {lsoda_20:.1f} s per 20 s (scaled from {args.scipy_duration:g} s), ratio "
-          f"{lsoda_20 / best:.0f}x, error {cmp_['lsoda_error']:.1e} vs ours "
-          f"{cmp_['newmark_error']:.1e}")
-    print(f"goal under 0.1 s per 20 s: {'MET' if best < 0.1 else 'NOT MET'}")
-    out = Path(__file__).parent / "results" / "vertical_pitch.json"
-    out.write_text(json.dumps(res, indent=2))
-    print(f"wrote {out}")
+    model = VerticalPitch(load_config(VerticalPitchConfig, preset="mg500-1130wd").settings)
+    return run_benchmark(model, "vertical_pitch", model.solver_settings(), argv, DT, T)
 
 
 if __name__ == "__main__":

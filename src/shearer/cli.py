@@ -284,7 +284,7 @@ def run_vertical_pitch(out: _Out, preset: _Preset = None, config: _Config = None
                        speed: _Speed = None, hardness: _Hardness = None, pitch: _Pitch = None,
                        duration: _Duration = None, dt: _Dt = None, seed: _Seed = None,
                        report: _Report = False):
-    """13-DOF vertical-pitch model of the MG500/1130WD (paper 001; not yet calibrated)."""
+    """13-DOF vertical-pitch model of the MG500/1130WD (paper 001)."""
     over = _machine_overrides(speed, hardness, pitch, duration, dt, seed)
     res, paths = _run_machine("vertical-pitch", out, preset, config, over)
     if report:

@@ -85,12 +85,6 @@ class Variable:
             return self.labels[int(value)]
         return f"{value!r} {self.unit}" if self.unit else value
 
-    def label(self, value: float) -> Any:
-        """The value as it appears in result tables (the label of a categorical one)."""
-        if self.labels and not math.isnan(value):
-            return self.labels[int(value)]
-        return value
-
     def as_dict(self) -> dict:
         d: dict[str, Any] = {"name": self.name, "key": self.key, "unit": self.unit}
         if self.labels:

@@ -240,11 +240,11 @@ def read_table(store: str | Path) -> pd.DataFrame:
     dofs = [str(d) for d in root["dof"][:]]
     units = [str(u) for u in root["unit"][:]]
     stats = [str(s) for s in root["statistic"][:]]
-    variables = {v.name: v for v in
-                 StudyDefinition.from_dict(json.loads(root.attrs["study_definition"])).variables}
+    labels = {v["name"]: v["labels"] for v in
+              json.loads(root.attrs["study_definition"])["variables"] if v.get("labels")}
 
     def shown(p, x):  # categorical variables: the label, not the position
-        return variables[p].label(x) if p in variables else x
+        return labels[p][int(x)] if p in labels and math.isfinite(x) else x
 
     rows = []
     for i in range(len(ids)):

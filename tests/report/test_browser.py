@@ -15,32 +15,60 @@ from shearer.report import write_report
 ARTIFACTS = Path(__file__).resolve().parents[2] / "results" / "test-artifacts"
 
 
+RENDERED = """
+    const d = document.getElementById(arguments[0]);
+    const svg = d.querySelector('svg.main-svg');
+    return !!svg && svg.querySelectorAll('path').length > 0
+           && d.querySelectorAll('.scatterlayer .trace').length > 0;"""
+
+
+def wait_for_report(driver, uri, timeout):
+    """The plot ids and ``window.shearerReport.count`` of the page at ``uri``, once it
+    is the loaded document; fails with what the browser shows after ``timeout`` s."""
+    deadline = time.monotonic() + timeout
+    state = None
+    while time.monotonic() < deadline:
+        state = driver.execute_script("""
+            return {url: document.URL, ready: document.readyState,
+                    count: window.shearerReport ? window.shearerReport.count : null,
+                    ids: Array.from(document.querySelectorAll('div.plot')).map(d => d.id)};""")
+        if (state["url"] == uri and state["ready"] == "complete"
+                and state["count"] is not None):
+            return state["ids"], state["count"]
+        time.sleep(0.2)
+    raise AssertionError(f"report did not load within {timeout} s: {state}")
+
+
 def test_report_renders_in_headless_chromium(tmp_path):
     make_run(tmp_path / "run", duration=4.0, dt=1e-3)
     make_study(tmp_path / "study")
     path = write_report(tmp_path)
     driver = browser_or_skip()
     try:
-        driver.set_page_load_timeout(30)
-        driver.get(path.resolve().as_uri())
-        ids = driver.execute_script(
-            "return Array.from(document.querySelectorAll('div.plot')).map(d => d.id)")
-        assert len(ids) == driver.execute_script("return window.shearerReport.count") > 10
-        # scroll each plot into view (they draw lazily) and wait for its SVG
+        driver.set_page_load_timeout(60)
+        uri = path.resolve().as_uri()
+        driver.get(uri)
+        # driver.get may return before the 8 MB page is the current document (seen in
+        # CI on a loaded machine: the first query still saw the old page). Wait until
+        # this document has loaded and its script has run, then read the plot ids and
+        # the script's count from the same document in one call.
+        ids, count = wait_for_report(driver, uri, timeout=60)
+        assert len(ids) == count > 10
+        # the plots draw lazily, when they come near the viewport: bring each into view
+        # in turn and wait for its SVG (scrolling through all at once can skip some,
+        # since the observer only looks at rendered frames)
+        deadline = time.monotonic() + 90
+        missing = []
         for fid in ids:
-            driver.execute_script("document.getElementById(arguments[0]).scrollIntoView()", fid)
-        deadline = time.monotonic() + 20
-        drawn = []
-        while time.monotonic() < deadline:
-            drawn = driver.execute_script("""
-                return Array.from(document.querySelectorAll('div.plot')).map(d => {
-                  const svg = d.querySelector('svg.main-svg');
-                  return !!svg && svg.querySelectorAll('path').length > 0
-                         && d.querySelectorAll('.scatterlayer .trace').length > 0; });""")
-            if all(drawn):
-                break
-            time.sleep(0.2)
-        missing = [i for i, ok in zip(ids, drawn, strict=True) if not ok]
+            while True:
+                driver.execute_script(
+                    "document.getElementById(arguments[0]).scrollIntoView()", fid)
+                if driver.execute_script(RENDERED, fid):
+                    break
+                if time.monotonic() > deadline:
+                    missing.append(fid)
+                    break
+                time.sleep(0.1)
         assert not missing, f"plots not rendered: {missing}"
         driver.execute_script("window.scrollTo(0, 0)")
         ARTIFACTS.mkdir(parents=True, exist_ok=True)

@@ -315,11 +315,29 @@ sweep_app = typer.Typer(help="Parameter sweeps of a model.", no_args_is_help=Tru
 app.add_typer(sweep_app, name="sweep")
 
 
+# What the figure of a single-variable study shows, per model: statistics and the
+# paper's figure it corresponds to.
+_SWEEP_FIGURES = {
+    "traction-swing": (("avg_vibration",), "000 Fig. 9"),
+    "vertical-pitch": (("avg_vibration",), "001 Fig. 8"),
+    "cutting-arm": (("p2p", "transient_duration_s", "steady_period_s"), "002 Sect. 4.2"),
+}
+
+
+def _duration_overrides(model: str, duration: float | None) -> dict:
+    if duration is None:
+        return {}
+    if model == "cutting-arm":  # steady window: the last simulation.steady_periods
+        return {"simulation.duration": duration}
+    return {"simulation.duration": duration,
+            "simulation.steady_start": min(5.0, 0.25 * duration)}
+
+
 def _sweep(model: str, out: Path | None, vary, study, kind, samples, seeds, workers,
            scheduler, keep_histories, resume: Path | None, duration, preset):
     import json
 
-    from .plots.traction_swing import plot_sweep
+    from .plots.study import plot_sweep
     from .studies import StudyDefinition, run_study
 
     if resume is not None:
@@ -350,10 +368,9 @@ def _sweep(model: str, out: Path | None, vary, study, kind, samples, seeds, work
             raise ConfigError(f"is a study of {definition.model!r}, not {model!r}",
                               file=str(study), key="study.model")
     else:
-        base = {} if duration is None else {"simulation.duration": duration,
-                                            "simulation.steady_start": min(5.0, 0.25 * duration)}
         definition = StudyDefinition.from_specs(list(vary or []), kind=kind, model=model,
-                                                preset=preset or "mg500-1130wd", base=base,
+                                                preset=preset,
+                                                base=_duration_overrides(model, duration),
                                                 samples=samples, seeds=seeds)
     res = run_study(definition, out, workers=workers, scheduler=scheduler,
                     keep_histories=keep_histories, resume=resume is not None)
@@ -362,18 +379,60 @@ def _sweep(model: str, out: Path | None, vary, study, kind, samples, seeds, work
     out_console.print(f"  store   {res.store}")
     out_console.print(f"  summary {res.summary_csv}")
     out_console.print(f"  summary {res.summary_parquet}")
+    failed = res.table[res.table.status == "failed"]
+    if not failed.empty:
+        errors = failed.error.value_counts()
+        for msg, n in list(errors.items())[:3]:
+            out_console.print(f"  [red]failed[/red] ({n} run{'s' if n > 1 else ''}): "
+                              f"{msg.splitlines()[0]}", highlight=False, markup=True)
+        if len(errors) > 3:
+            out_console.print(f"  ... and {len(errors) - 3} other errors (summary.csv)")
     done = res.table[res.table.status == "done"]
     if definition.kind == "single" and not done.empty:
+        stats, figure = _SWEEP_FIGURES.get(model, (("rms",), ""))
         for name in definition.param_names:
             sel = done[done[name].notna()]
             if sel[name].nunique() > 1:
-                out_console.print(f"  figure  {plot_sweep(sel, name, out / f'sweep_{name}.png')}")
+                title = f"{model}: {', '.join(stats)} against {name}" + (
+                    f" (cf. {figure})" if figure else "")
+                path = plot_sweep(sel, name, stats, out / f"sweep_{name}.png", title)
+                out_console.print(f"  figure  {path}")
+    if res.n_done == 0 and res.n_failed:
+        raise typer.Exit(1)  # a study that computed nothing is not a success
 
 
 _SWEEP_HELP = ("NAME=start:stop:step, NAME=v1,v2 or NAME=low:high (Latin hypercube); NAME: "
                "speed (m/min), hardness, pitch (deg) or any dotted preset key, "
                "NAME[unit]=... for its unit; non-numeric values (tie_rods.form=axial,bending) "
                "vary a string or boolean setting; repeat for several")
+
+
+@sweep_app.command("cutting-arm")
+@handles_errors
+def sweep_cutting_arm(
+    out: Annotated[Path | None, typer.Option("--out", help="study folder (study.zarr, "
+                                                           "summary.*)")] = None,
+    vary: Annotated[list[str] | None, typer.Option(help=(
+        "NAME=start:stop:step, NAME=v1,v2 or NAME=low:high (Latin hypercube); NAME: any "
+        "dotted preset key, e.g. load.drum_speed, groups.1.stiffness, arm.arm_angle[deg]; "
+        "repeat for several"))] = None,
+    study: Annotated[Path | None, typer.Option(help="study file (TOML, docs/studies.md)")] = None,
+    kind: Annotated[str | None, typer.Option(help="single, grid or lhs")] = None,
+    samples: Annotated[int | None, typer.Option(help="Latin-hypercube samples")] = None,
+    workers: Annotated[int | None, typer.Option(help="local dask workers")] = None,
+    scheduler: Annotated[str | None, typer.Option(help="existing dask scheduler, "
+                                                       "tcp://HOST:PORT")] = None,
+    keep_histories: Annotated[bool, typer.Option("--keep-histories")] = False,
+    resume: Annotated[Path | None, typer.Option(help="continue the interrupted study in "
+                                                     "this folder")] = None,
+    duration: Annotated[float | None, typer.Option(help="simulated time per run, s")] = None,
+    preset: Annotated[str | None, typer.Option(help="preset name")] = None,
+):
+    """Sweeps of the cutting-arm model (002): every run simulates all stiffness/damping
+    groups; statistics per group (theta_g1, theta_g2, ...), transient and steady period
+    included."""
+    _sweep("cutting-arm", out, vary, study, kind, samples, None, workers, scheduler,
+           keep_histories, resume, duration, preset)
 
 
 @sweep_app.command("traction-swing")

@@ -54,25 +54,3 @@ def plot_run(ds: xr.Dataset, out: Path, steady_start: float,
     fig.savefig(paths["spectra"], dpi=100)
     plt.close(fig)
     return paths
-
-
-def plot_sweep(df, variable: str, path: Path) -> Path:
-    """Average vibration displacement of the key components against one variable
-    (000 Fig. 9)."""
-    groups = {"swings (rad)": ["beta1", "gamma2", "gamma10", "beta11"],
-              "displacements (mm)": ["x3", "x4", "x5", "x6", "x7", "x8", "x9"]}
-    fig, axes = plt.subplots(1, 2, figsize=(12, 4))
-    for ax, (label, dofs) in zip(axes, groups.items(), strict=True):
-        for d in dofs:
-            sel = df[df.dof == d].sort_values(variable)
-            scale = 1e3 if "mm" in label else 1.0
-            ax.plot(sel[variable], sel.avg_vibration * scale, "o-", ms=3, label=d)
-        ax.set_xlabel(variable)
-        ax.set_ylabel(f"average vibration, {label}")
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=7)
-    fig.suptitle(f"Average vibration against {variable} (000 Fig. 9)", fontsize=10)
-    fig.tight_layout()
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
-    return Path(path)

@@ -48,6 +48,10 @@ ALIASES: dict[str, tuple[str, str]] = {
 }
 
 SEED_KEY = "stochastic.seed"
+
+#: the preset a study of a model uses when it names none
+DEFAULT_PRESETS = {"traction-swing": "mg500-1130wd", "vertical-pitch": "mg500-1130wd",
+                   "cutting-arm": "yang2018-cutting-arm"}
 _NAME_RE = re.compile(r"^\s*([A-Za-z_][\w.]*)\s*(?:\[([^\]]*)\])?\s*$")
 
 
@@ -109,7 +113,7 @@ class Run:
 @dataclass(frozen=True)
 class StudyDefinition:
     model: str = "traction-swing"
-    preset: str = "mg500-1130wd"
+    preset: str | None = None  # None: DEFAULT_PRESETS of the model
     kind: str = "single"
     variables: tuple[Variable, ...] = ()
     base: tuple[tuple[str, Any], ...] = ()
@@ -121,6 +125,8 @@ class StudyDefinition:
     _runs: tuple = field(default=(), init=False, repr=False, compare=False)
 
     def __post_init__(self):
+        if self.preset is None:
+            object.__setattr__(self, "preset", DEFAULT_PRESETS.get(self.model, "mg500-1130wd"))
         if self.kind not in KINDS:
             raise ConfigError(f"unknown study kind {self.kind!r} (one of {', '.join(KINDS)})",
                               key="study.kind")
@@ -170,7 +176,7 @@ class StudyDefinition:
 
     @classmethod
     def from_specs(cls, vary: list[str], *, kind: str | None = None, model="traction-swing",
-                   preset="mg500-1130wd", base: dict | None = None, samples=None, seed=0,
+                   preset=None, base: dict | None = None, samples=None, seed=0,
                    seeds=None, seed_start=0, name="study") -> StudyDefinition:
         """From command-line specs ``NAME[unit]=start:stop:step`` (inclusive),
         ``NAME=v1,v2,...`` or ``NAME=low:high`` (Latin hypercube).
@@ -229,7 +235,7 @@ class StudyDefinition:
             kind = ("lhs" if st.get("samples") else "monte-carlo" if not variables
                     else "single" if len(variables) == 1 else "grid")
         return cls(model=st.get("model", "traction-swing"),
-                   preset=st.get("preset", "mg500-1130wd"), kind=kind,
+                   preset=st.get("preset"), kind=kind,
                    variables=tuple(variables), base=_freeze(_flatten(raw.get("base", {}))),
                    samples=st.get("samples"), seed=int(st.get("seed", 0)),
                    seeds=st.get("seeds"), seed_start=int(st.get("seed_start", 0)),

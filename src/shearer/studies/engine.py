@@ -57,16 +57,22 @@ HISTORY_VARS = ("displacement", "velocity", "acceleration")
 @dataclass(frozen=True)
 class ModelSpec:
     module: str  # has load(preset, path, overrides) and run(loaded) -> .dataset, .summary
-    dofs_from: str  # "module:NAMES,UNITS"
+    dofs_from: str  # "module:NAMES,UNITS" (constants) or "module:function" (of the config)
     statistics: tuple[str, ...]
 
     def functions(self):
         mod = importlib.import_module(self.module)
         return mod.load, mod.run
 
-    def dofs(self) -> tuple[list[str], list[str]]:
+    def dofs(self, loaded) -> tuple[list[str], list[str]]:
+        """DOF names and units of the study's tables. Fixed by the model, or, for a
+        model whose rows depend on its configuration (the cutting arm's groups), given by
+        ``function(loaded)`` of the base configuration; every run must return them."""
         mod, names = self.dofs_from.split(":")
         m = importlib.import_module(mod)
+        if "," not in names:
+            n, u = getattr(m, names)(loaded)
+            return list(n), list(u)
         n, u = names.split(",")
         return list(getattr(m, n)), list(getattr(m, u))
 
@@ -75,6 +81,10 @@ _STATS = ("mean", "mean_abs", "rms", "p2p", "avg_vibration", "dominant_hz", "acc
           "acc_rms")
 
 MODELS: dict[str, ModelSpec] = {
+    "cutting-arm": ModelSpec(
+        "shearer.models.cutting_arm.run", "shearer.models.cutting_arm.run:study_dofs",
+        ("mean", "mean_abs", "rms", "p2p", "dominant_hz", "acc_rms", "steady_period_s",
+         "transient_duration_s", "natural_hz", "damping_ratio", "settled")),
     "traction-swing": ModelSpec(
         "shearer.models.traction_swing.run",
         "shearer.models.traction_swing.matrices:DOF_NAMES,DOF_UNITS", _STATS),
@@ -86,19 +96,22 @@ MODELS: dict[str, ModelSpec] = {
 
 def _model(name: str) -> ModelSpec:
     """A registered model, or ``python:MODULE`` -- any importable module offering
-    ``load(preset, path, overrides)``, ``run(loaded)``, ``DOF_NAMES``, ``DOF_UNITS`` and
-    ``STATISTICS`` (how a user plugs in a model of their own, and how the engine's
-    fault handling is tested with :mod:`shearer.studies._faults`)."""
+    ``load(preset, path, overrides)``, ``run(loaded)``, ``STATISTICS`` and either
+    ``DOF_NAMES`` and ``DOF_UNITS`` or ``study_dofs(loaded) -> (names, units)`` (how a
+    user plugs in a model of their own, and how the engine's fault handling is tested
+    with :mod:`shearer.studies._faults`)."""
     if name in MODELS:
         return MODELS[name]
     if name.startswith("python:"):
         mod = name[len("python:"):]
         try:
-            stats = tuple(importlib.import_module(mod).STATISTICS)
+            m = importlib.import_module(mod)
+            stats = tuple(m.STATISTICS)
         except (ImportError, AttributeError) as exc:
             raise ConfigError(f"cannot use module {mod!r} as a study model ({exc})",
                               key="study.model") from None
-        return ModelSpec(mod, f"{mod}:DOF_NAMES,DOF_UNITS", stats)
+        dofs = "study_dofs" if hasattr(m, "study_dofs") else "DOF_NAMES,DOF_UNITS"
+        return ModelSpec(mod, f"{mod}:{dofs}", stats)
     raise ConfigError(f"no study support for model {name!r} (known: "
                       f"{', '.join(MODELS)}, or python:MODULE)", key="study.model")
 
@@ -141,7 +154,7 @@ def _create_store(path: Path, definition: StudyDefinition, loaded, spec: ModelSp
 
     from .. import __version__
 
-    dofs, units = spec.dofs()
+    dofs, units = spec.dofs(loaded)
     runs = definition.runs()
     n, P = len(runs), definition.param_names
     tmp = path.with_name(path.name + ".partial")
@@ -368,6 +381,45 @@ class _Progress:
             self.bar.stop()
 
 
+def _has_setting(settings, key: str) -> bool:
+    """Whether the dotted ``key`` names a setting of the validated ``settings`` (sections
+    are pydantic models, keyed tables such as the cutting arm's ``groups`` dicts)."""
+    from pydantic import BaseModel
+
+    node = settings
+    for part in key.split("."):
+        if isinstance(node, dict):
+            if part not in node:
+                return False
+            node = node[part]
+        elif isinstance(node, BaseModel):
+            if part not in type(node).model_fields:
+                return False
+            node = getattr(node, part)
+            if node is None:  # an optional section left out: cannot look further
+                return True
+        else:
+            return False
+    return True
+
+
+def _check_keys(definition: StudyDefinition, loaded) -> None:
+    """Every key the runs override must be a setting of the model's configuration; the
+    values themselves are checked per run (an invalid value fails that run only)."""
+    settings = getattr(loaded, "settings", None)
+    if settings is None:  # a python: model without a pydantic configuration
+        return
+    names = {v.key: v.name for v in definition.variables}
+    keys = dict.fromkeys(k for r in definition.runs() for k in r.overrides)
+    for key in keys:
+        if not _has_setting(settings, key):
+            what = (f"variable {names[key]!r} sets {key!r}, which"
+                    if key in names and names[key] != key else f"{key!r}")
+            raise ConfigError(f"{what} is not a setting of the {definition.model} "
+                              f"configuration (preset {definition.preset})",
+                              key=names.get(key, key))
+
+
 def run_study(definition: StudyDefinition, out_dir: str | Path, workers: int | None = None,
               scheduler: str | None = None, keep_histories: bool = False,
               resume: bool = False, progress: bool = True, retry_failed: bool = False,
@@ -385,7 +437,8 @@ def run_study(definition: StudyDefinition, out_dir: str | Path, workers: int | N
     spec = _model(definition.model)
     load, _ = spec.functions()
     loaded = load(definition.preset, None, definition.base_overrides)  # bad base: fail now
-    dofs, _ = spec.dofs()
+    _check_keys(definition, loaded)  # a misspelt variable: fail now, not in every run
+    dofs, _ = spec.dofs(loaded)
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     path = out_dir / STORE_NAME

@@ -1,0 +1,50 @@
+"""Figure of a single-variable study: chosen statistics of every DOF against the varied
+parameter (000 Fig. 9, 001 Fig. 8, and the cutting-arm groups of 002)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib.pyplot as plt
+
+#: unit of a statistic that does not carry the DOF's unit
+_OWN_UNIT = {"dominant_hz": "Hz", "natural_hz": "Hz", "steady_period_s": "s",
+             "transient_duration_s": "s", "damping_ratio": "-"}
+#: shown scaled: metres as millimetres
+_SCALE = {"m": (1e3, "mm")}
+
+
+def _panels(df, statistics):
+    """(statistic, DOF unit or None, DOFs) per panel: a statistic in the DOF's unit gets
+    one panel per unit (rotations and translations apart), the others one panel."""
+    units = list(dict.fromkeys(df["unit"]))
+    out = []
+    for stat in statistics:
+        if stat in _OWN_UNIT:
+            out.append((stat, None, list(dict.fromkeys(df["dof"]))))
+        else:
+            for u in units:
+                out.append((stat, u, list(dict.fromkeys(df[df.unit == u]["dof"]))))
+    return out
+
+
+def plot_sweep(df, variable: str, statistics, path: Path, title: str = "") -> Path:
+    """``statistics`` of each DOF of the study table ``df`` (done runs, ``variable``
+    varied) against ``variable``; numeric or categorical x."""
+    panels = _panels(df, statistics)
+    fig, axes = plt.subplots(1, len(panels), figsize=(6 * len(panels), 4), squeeze=False)
+    for ax, (stat, unit, dofs) in zip(axes[0], panels, strict=True):
+        scale, shown = _SCALE.get(unit, (1.0, unit)) if unit else (1.0, _OWN_UNIT[stat])
+        for d in dofs:
+            sel = df[df.dof == d].sort_values(variable)
+            ax.plot(sel[variable].astype(str) if sel[variable].dtype == object
+                    else sel[variable], sel[stat] * scale, "o-", ms=3, label=d)
+        ax.set_xlabel(variable)
+        ax.set_ylabel(f"{stat.replace('_', ' ')} ({shown})")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, ncol=2 if len(dofs) > 7 else 1)
+    fig.suptitle(title or f"Statistics against {variable}", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return Path(path)

@@ -1,0 +1,97 @@
+"""The cutting-arm model (002) in the study engine: every run simulates all groups, a
+group is a row of the tables (theta_g1 ...), and the statistics agree with the closed
+form of 002 Eq. (16) for the forced steady response."""
+
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+from typer.testing import CliRunner
+
+from shearer.cli import app
+from shearer.errors import ConfigError
+from shearer.models.cutting_arm import CuttingArm
+from shearer.models.cutting_arm import run as ca
+from shearer.studies import StudyDefinition, run_study
+from shearer.studies.engine import MODELS
+
+K1 = (1.0e6, 3.5e6)  # group-1 hydraulic stiffness, N/m: overdamped (zeta 1.9) and critical
+
+
+@pytest.fixture(scope="module")
+def study(tmp_path_factory):
+    d = StudyDefinition.from_specs([f"groups.1.stiffness={K1[0]},{K1[1]}"], model="cutting-arm")
+    return run_study(d, tmp_path_factory.mktemp("ca"), workers=1, progress=False)
+
+
+def closed_form(k1):
+    """(natural Hz, excitation period s, forced steady peak-to-peak rad) per group."""
+    loaded = ca.load(overrides={"groups.1.stiffness": k1})
+    out = {}
+    for g in ca.groups(loaded):
+        arm = CuttingArm.from_loaded(loaded, g)
+        _, A, w, _ = arm.moment  # M(t) = M0 + A sin(w t + delta), M0 balanced
+        X = A / math.hypot(arm.stiffness - arm.inertia * w**2, arm.damping * w)
+        out[f"theta_g{g}"] = (math.sqrt(arm.stiffness / arm.inertia) / (2 * math.pi),
+                              2 * math.pi / w, 2 * X)
+    return out
+
+
+def test_statistics_declared_once():
+    assert MODELS["cutting-arm"].statistics == ca.STATISTICS
+
+
+def test_every_group_is_a_row_and_matches_the_closed_form(study):
+    assert (study.n_done, study.n_failed) == (2, 0)
+    t = study.table
+    assert list(t.dof.unique()) == ["theta_g1", "theta_g2", "theta_g3", "theta_g4"]
+    assert set(t.unit) == {"rad"}
+    for k1, rows in t.groupby("groups.1.stiffness"):
+        cf = closed_form(k1)
+        for r in rows.itertuples():
+            f_n, T, p2p = cf[r.dof]
+            assert r.natural_hz == pytest.approx(f_n, rel=1e-12)
+            if r.settled:  # forced response only: the transient has died out
+                assert r.steady_period_s == pytest.approx(T, rel=2e-4)
+                assert r.p2p == pytest.approx(p2p, rel=2e-3)
+    # the overdamped group 1 (k = 1e6 N/m) has not settled in the 30 s record; the rest has
+    soft = t[t["groups.1.stiffness"] == K1[0]].set_index("dof")
+    assert soft.settled.to_dict() == {"theta_g1": 0.0, "theta_g2": 1.0, "theta_g3": 1.0,
+                                      "theta_g4": 1.0}
+    assert soft.transient_duration_s["theta_g1"] > 30.0 - 4 * cf["theta_g1"][1]
+    # varying group 1 leaves groups 2-4 exactly as they were
+    cols = list(ca.STATISTICS)
+    a = t[(t["groups.1.stiffness"] == K1[0]) & (t.dof != "theta_g1")][cols].to_numpy()
+    b = t[(t["groups.1.stiffness"] == K1[1]) & (t.dof != "theta_g1")][cols].to_numpy()
+    assert np.array_equal(a, b)
+
+
+def test_study_numbers_are_those_of_a_direct_run(study):
+    direct = ca.run(ca.load(overrides={"groups.1.stiffness": K1[1]})).summary
+    t = study.table
+    mine = t[t["groups.1.stiffness"] == K1[1]].reset_index(drop=True)
+    pd.testing.assert_frame_equal(mine[["dof", *ca.STATISTICS]], direct[["dof", *ca.STATISTICS]])
+
+
+def test_misspelt_variable_fails_before_any_run(tmp_path):
+    d = StudyDefinition.from_specs(["groups.7.stiffness=1e6,2e6"], model="cutting-arm")
+    with pytest.raises(ConfigError, match="not a setting of the cutting-arm"):
+        run_study(d, tmp_path, workers=1, progress=False)
+    d = StudyDefinition.from_specs(["speed=2,3"], model="cutting-arm")  # a machine alias
+    with pytest.raises(ConfigError, match="condition.traction_speed"):
+        run_study(d, tmp_path, workers=1, progress=False)
+    assert not (tmp_path / "study.zarr").exists()
+
+
+def test_cli_sweep_cutting_arm(tmp_path):
+    r = CliRunner().invoke(app, ["sweep", "cutting-arm", "--vary", "load.drum_speed=3,3.5",
+                                 "--duration", "12", "--workers", "1", "--out", str(tmp_path)])
+    assert r.exit_code == 0, r.output
+    s = pd.read_csv(tmp_path / "summary.csv")
+    assert len(s) == 2 * 4 and (s.status == "done").all()
+    T = s.groupby("load.drum_speed").steady_period_s.mean()
+    # the periods of unsettled records, within 1 % of the drum's
+    assert T.to_numpy() == pytest.approx(2 * np.pi / np.array([3.0, 3.5]), rel=1e-2)
+    assert (s.settled == 0).all()  # 12 s is too short for every group: said, not hidden
+    assert (tmp_path / "sweep_load.drum_speed.png").stat().st_size > 10_000

@@ -334,7 +334,7 @@ def _duration_overrides(model: str, duration: float | None) -> dict:
 
 
 def _sweep(model: str, out: Path | None, vary, study, kind, samples, seeds, workers,
-           scheduler, keep_histories, resume: Path | None, duration, preset):
+           scheduler, keep_histories, resume: Path | None, duration, preset, config=None):
     import json
 
     from .plots.study import plot_sweep
@@ -356,20 +356,27 @@ def _sweep(model: str, out: Path | None, vary, study, kind, samples, seeds, work
         if definition.model != model:
             raise ConfigError(f"is a study of {definition.model!r}, not {model!r}",
                               file=str(store), key="study.model")
-        if vary or study:
-            raise ConfigError("a resumed study keeps its definition: drop --vary/--study",
+        if vary or study or preset or config:
+            raise ConfigError("a resumed study keeps its definition (and configuration): "
+                              "drop --vary/--study/--preset/--config",
                               file="command line", key="--resume")
     elif out is None:
         raise ConfigError("--out DIR is required (or --resume DIR)", file="command line",
                           key="--out")
     elif study is not None:
+        if preset or config:
+            raise ConfigError("the study file names its preset or configuration: drop "
+                              "--preset/--config", file="command line", key="--study")
         definition = StudyDefinition.from_toml(study)
         if definition.model != model:
             raise ConfigError(f"is a study of {definition.model!r}, not {model!r}",
                               file=str(study), key="study.model")
     else:
+        if preset and config:
+            raise ConfigError("give --preset or --config, not both", file="command line",
+                              key="--preset/--config")
         definition = StudyDefinition.from_specs(list(vary or []), kind=kind, model=model,
-                                                preset=preset,
+                                                preset=preset, config=config,
                                                 base=_duration_overrides(model, duration),
                                                 samples=samples, seeds=seeds)
     res = run_study(definition, out, workers=workers, scheduler=scheduler,
@@ -427,12 +434,14 @@ def sweep_cutting_arm(
                                                      "this folder")] = None,
     duration: Annotated[float | None, typer.Option(help="simulated time per run, s")] = None,
     preset: Annotated[str | None, typer.Option(help="preset name")] = None,
+    config: Annotated[Path | None, typer.Option(help="configuration file (TOML) to vary "
+                                                   "instead of the preset")] = None,
 ):
     """Sweeps of the cutting-arm model (002): every run simulates all stiffness/damping
     groups; statistics per group (theta_g1, theta_g2, ...), transient and steady period
     included."""
     _sweep("cutting-arm", out, vary, study, kind, samples, None, workers, scheduler,
-           keep_histories, resume, duration, preset)
+           keep_histories, resume, duration, preset, config)
 
 
 @sweep_app.command("traction-swing")
@@ -453,10 +462,12 @@ def sweep_traction_swing(
                                                      "this folder")] = None,
     duration: Annotated[float | None, typer.Option(help="simulated time per run, s")] = None,
     preset: Annotated[str | None, typer.Option(help="preset name")] = None,
+    config: Annotated[Path | None, typer.Option(help="configuration file (TOML) to vary "
+                                                   "instead of the preset")] = None,
 ):
     """Sweeps and Monte Carlo runs of the traction-swing model on dask (000 Fig. 9)."""
     _sweep("traction-swing", out, vary, study, kind, samples, seeds, workers, scheduler,
-           keep_histories, resume, duration, preset)
+           keep_histories, resume, duration, preset, config)
 
 
 @sweep_app.command("vertical-pitch")
@@ -476,10 +487,12 @@ def sweep_vertical_pitch(
                                                      "this folder")] = None,
     duration: Annotated[float | None, typer.Option(help="simulated time per run, s")] = None,
     preset: Annotated[str | None, typer.Option(help="preset name")] = None,
+    config: Annotated[Path | None, typer.Option(help="configuration file (TOML) to vary "
+                                                   "instead of the preset")] = None,
 ):
     """Sweeps of the vertical-pitch model (001 Fig. 8; modes calibrated to Table 7)."""
     _sweep("vertical-pitch", out, vary, study, kind, samples, seeds, workers, scheduler,
-           keep_histories, resume, duration, preset)
+           keep_histories, resume, duration, preset, config)
 
 
 def _print_summary(summary, paths):

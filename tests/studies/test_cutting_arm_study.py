@@ -95,3 +95,36 @@ def test_cli_sweep_cutting_arm(tmp_path):
     assert T.to_numpy() == pytest.approx(2 * np.pi / np.array([3.0, 3.5]), rel=1e-2)
     assert (s.settled == 0).all()  # 12 s is too short for every group: said, not hidden
     assert (tmp_path / "sweep_load.drum_speed.png").stat().st_size > 10_000
+
+
+def test_study_of_a_user_configuration_file(tmp_path):
+    """A study varies the user's own file; the store keeps its text and provenance, so it
+    resumes after the file is gone, and the numbers are those of the file."""
+    cfg = tmp_path / "my-arm.toml"
+    cfg.write_text('[preset]\nextends = "yang2018-cutting-arm"\n\n[groups.1]\n'
+                   'stiffness = { value = "5e6 N/m", provenance = "assumed", '
+                   'source = "our cylinder" }\n')
+    d = StudyDefinition.from_specs(["load.drum_speed=3,3.5"], model="cutting-arm", config=cfg,
+                                   base={"simulation.duration": 12.0})
+    out = tmp_path / "study"
+    r = run_study(d, out, workers=1, progress=False)
+    direct = ca.run(ca.load(path=cfg, overrides={"simulation.duration": 12.0,
+                                                 "load.drum_speed": 3.0})).summary
+    mine = r.table[r.table["load.drum_speed"] == 3.0].reset_index(drop=True)
+    pd.testing.assert_frame_equal(mine[["dof", *ca.STATISTICS]], direct[["dof", *ca.STATISTICS]])
+    assert mine.natural_hz[0] != pytest.approx(closed_form(3.5e6)["theta_g1"][0])
+    import json
+
+    import zarr
+
+    attrs = zarr.open_group(str(out / "study.zarr"), mode="r").attrs
+    prov = {p["key"]: p for p in json.loads(attrs["provenance_json"])}
+    assert prov["groups.1.stiffness"]["source"] == "our cylinder"
+    assert attrs["config_origin"] == str(cfg)
+    cfg.unlink()
+    again = run_study(StudyDefinition.from_dict(json.loads(attrs["study_definition"])), out,
+                      resume=True, progress=False)
+    assert again.n_computed == 0 and again.n_done == 2
+    r = CliRunner().invoke(app, ["sweep", "cutting-arm", "--config", str(cfg), "--vary",
+                                 "load.drum_speed=3,3.5", "--out", str(tmp_path / "x")])
+    assert r.exit_code == 2 and "cannot read the file" in r.output

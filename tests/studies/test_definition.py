@@ -1,6 +1,8 @@
 """Expansion of study definitions: counts, values, stable ids."""
 
+import json
 import math
+from pathlib import Path
 
 import pytest
 
@@ -150,3 +152,39 @@ def test_categorical_variable_errors():
         StudyDefinition.from_specs(["tie_rods.form[m]=axial,bending"])
     with pytest.raises(ConfigError, match="numbers"):  # a range stays numeric
         StudyDefinition.from_specs(["speed=2:fast:1"])
+
+
+MY_ARM = """[preset]
+extends = "yang2018-cutting-arm"
+
+[groups.1]
+stiffness = "5e6 N/m"
+"""
+
+
+def test_user_configuration_file_travels_in_the_definition(tmp_path):
+    cfg = tmp_path / "my-arm.toml"
+    cfg.write_text(MY_ARM)
+    d = StudyDefinition.from_specs(["load.drum_speed=3,3.5"], model="cutting-arm", config=cfg)
+    assert (d.preset, d.config_name, d.config_text) == ("", str(cfg), MY_ARM)
+    assert d.source == str(cfg) and d.config.text == MY_ARM
+    # the stored form holds the text: the file is not needed again
+    back = StudyDefinition.from_dict(json.loads(d.to_json()))
+    assert back == d and back.to_json() == d.to_json()
+    # a study file names its configuration relative to itself
+    (tmp_path / "s.toml").write_text('[study]\nmodel = "cutting-arm"\nconfig = "my-arm.toml"\n'
+                                     '[vary]\n"load.drum_speed" = [3, 3.5]\n')
+    cfg.rename(tmp_path / "elsewhere.toml")
+    with pytest.raises(ConfigError, match="cannot read"):
+        StudyDefinition.from_toml(tmp_path / "s.toml")
+    (tmp_path / "elsewhere.toml").rename(cfg)
+    t = StudyDefinition.from_toml(tmp_path / "s.toml")
+    assert t.config_text == MY_ARM and Path(t.config_name) == cfg
+    with pytest.raises(ConfigError, match="not both"):
+        StudyDefinition.from_specs(["load.drum_speed=3"], model="cutting-arm",
+                                   preset="yang2018-cutting-arm", config=cfg)
+    # without a preset or a file, each model starts from its own preset
+    assert StudyDefinition.from_specs(["a.b=1"], model="cutting-arm").preset == \
+        "yang2018-cutting-arm"
+    assert StudyDefinition.from_specs(["a.b=1"], model="vertical-pitch").preset == \
+        "mg500-1130wd"

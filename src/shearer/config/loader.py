@@ -172,8 +172,27 @@ def _format_validation(exc: ValidationError, origin: str,
     return ce
 
 
+@dataclass(frozen=True)
+class ConfigText:
+    """A configuration file's contents held in memory, accepted by :func:`load_config`
+    wherever a path is: a study carries its user file to the workers (and into its store,
+    for resuming) this way. ``name`` stands for the file in errors and provenance."""
+
+    name: str
+    text: str
+
+    @classmethod
+    def read(cls, path: str | Path) -> ConfigText:
+        path = Path(path)
+        try:
+            return cls(str(path), path.read_text(encoding="utf-8"))
+        except OSError as exc:
+            raise ConfigError(f"cannot read the file ({exc.strerror})",
+                              file=str(path)) from None
+
+
 def load_config(schema: type[BaseModel], *, preset: str | None = None,
-                path: str | Path | None = None, overrides: dict | None = None,
+                path: str | Path | ConfigText | None = None, overrides: dict | None = None,
                 model: str | None = None,
                 known_sections: set[str] | None = None) -> LoadedConfig:
     """Validate a preset, a user file (which may ``extends`` a preset), and command-line
@@ -186,13 +205,16 @@ def load_config(schema: type[BaseModel], *, preset: str | None = None,
 
     Raises :class:`ConfigError` naming file, key and reason.
     """
-    if path is not None:
+    if isinstance(path, ConfigText):
+        origin, text, file_name = path.name, path.text, Path(path.name).name
+    elif path is not None:
         path = Path(path)
-        origin = str(path)
+        origin, file_name = str(path), path.name
         try:
             text = path.read_text(encoding="utf-8")
         except OSError as exc:
             raise ConfigError(f"cannot read the file ({exc.strerror})", file=origin) from None
+    if path is not None:
         raw_user = _read_toml(text, origin)
         head = raw_user.get("preset", {})
         if not isinstance(head, dict):
@@ -200,7 +222,7 @@ def load_config(schema: type[BaseModel], *, preset: str | None = None,
         base_name = head.get("extends") or preset
         plain, prov = _strip_provenance(
             {k: v for k, v in raw_user.items() if k != "preset"}, origin, "user",
-            f"set in {path.name}")
+            f"set in {file_name}")
         if base_name:
             base_origin = f"preset {base_name}"
             raw_base = _read_toml(preset_text(base_name), base_origin)

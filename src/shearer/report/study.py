@@ -55,7 +55,8 @@ def study_sections(page: Page, folder: Path, title: str, root: Path | None = Non
     page.heading(title, 2)
     info = definition.get("study", {})
     page.raw(table(["attribute", "value"], [
-        ["model", attrs.get("model", "")], ["preset", attrs.get("preset", "")],
+        ["model", attrs.get("model", "")],
+        ["configuration", attrs.get("config_origin", "") or attrs.get("preset", "")],
         ["kind", info.get("kind", "")], ["created", attrs.get("created", "")],
         ["software", f"shearer-dynamics {attrs.get('shearer_version', '')}"],
         ["runs", attrs.get("n_runs", "")]]))

@@ -122,9 +122,16 @@ class StudyDefinition:
     seeds: int | None = None
     seed_start: int = 0
     name: str = "study"
+    #: a user configuration file (its name and contents) instead of the preset: the
+    #: definition carries the text, so workers need no access to the file and a resumed
+    #: study uses the file as it was
+    config_name: str = ""
+    config_text: str = ""
     _runs: tuple = field(default=(), init=False, repr=False, compare=False)
 
     def __post_init__(self):
+        if self.preset is None and self.config_name:
+            object.__setattr__(self, "preset", "")  # the file (or what it extends) is the base
         if self.preset is None:
             object.__setattr__(self, "preset", DEFAULT_PRESETS.get(self.model, "mg500-1130wd"))
         if self.kind not in KINDS:
@@ -177,20 +184,26 @@ class StudyDefinition:
     @classmethod
     def from_specs(cls, vary: list[str], *, kind: str | None = None, model="traction-swing",
                    preset=None, base: dict | None = None, samples=None, seed=0,
-                   seeds=None, seed_start=0, name="study") -> StudyDefinition:
+                   seeds=None, seed_start=0, name="study",
+                   config: str | Path | None = None) -> StudyDefinition:
         """From command-line specs ``NAME[unit]=start:stop:step`` (inclusive),
         ``NAME=v1,v2,...`` or ``NAME=low:high`` (Latin hypercube).
 
         ``kind`` defaults to ``lhs`` with ``samples``, ``single`` for one variable,
-        ``monte-carlo`` for none and ``grid`` otherwise.
+        ``monte-carlo`` for none and ``grid`` otherwise. ``config``: a user configuration
+        file (TOML, may ``extends`` a preset) to vary instead of ``preset``.
         """
+        if config is not None and preset:
+            raise ConfigError("give a preset or a configuration file, not both",
+                              key="study.config")
+        cfg = _read_config(config) if config is not None else ("", "")
         variables = tuple(parse_vary(s) for s in vary)
         if kind is None:
             kind = ("lhs" if samples else "monte-carlo" if not variables
                     else "single" if len(variables) == 1 else "grid")
         return cls(model=model, preset=preset, kind=kind, variables=variables,
                    base=_freeze(base or {}), samples=samples, seed=seed, seeds=seeds,
-                   seed_start=seed_start, name=name)
+                   seed_start=seed_start, name=name, config_name=cfg[0], config_text=cfg[1])
 
     @classmethod
     def from_toml(cls, path: str | Path) -> StudyDefinition:
@@ -202,22 +215,25 @@ class StudyDefinition:
         except tomllib.TOMLDecodeError as exc:
             raise ConfigError(f"not valid TOML ({exc})", file=str(path)) from None
         try:
-            return cls.from_dict(raw, origin=path.name)
+            return cls.from_dict(raw, origin=path.name, base_dir=path.parent)
         except ConfigError as exc:
             if exc.file:
                 raise
             raise ConfigError(exc.reason, file=str(path), key=exc.key) from None
 
     @classmethod
-    def from_dict(cls, raw: dict, origin: str = "study") -> StudyDefinition:
-        """From the TOML layout (see docs/studies.md) or :meth:`to_dict` output."""
+    def from_dict(cls, raw: dict, origin: str = "study",
+                  base_dir: str | Path | None = None) -> StudyDefinition:
+        """From the TOML layout (see docs/studies.md) or :meth:`to_dict` output.
+        ``[study] config = "FILE"`` is read relative to ``base_dir`` (the study file's
+        folder); the :meth:`to_dict` layout holds the file's name and text."""
         known = {"study", "base", "vary", "variables"}
         unknown = sorted(set(raw) - known)
         if unknown:
             raise ConfigError(f"unknown section(s) {', '.join(unknown)}", key=unknown[0])
         st = dict(raw.get("study", {}))
         allowed = {"name", "model", "preset", "kind", "samples", "seed", "seeds",
-                   "seed_start"}
+                   "seed_start", "config"}
         bad = sorted(set(st) - allowed)
         if bad:
             raise ConfigError(f"unknown key(s) {', '.join(bad)}", key=f"study.{bad[0]}")
@@ -234,7 +250,20 @@ class StudyDefinition:
         if kind is None:
             kind = ("lhs" if st.get("samples") else "monte-carlo" if not variables
                     else "single" if len(variables) == 1 else "grid")
+        cfg = st.get("config")
+        if isinstance(cfg, dict):  # to_dict() layout
+            cfg = (str(cfg.get("name", "")), str(cfg.get("text", "")))
+        elif isinstance(cfg, str):
+            if st.get("preset"):
+                raise ConfigError("give preset or config, not both", key="study.config")
+            cfg = _read_config(Path(base_dir or ".") / cfg)
+        elif cfg is not None:
+            raise ConfigError("must be the path of a configuration file",
+                              key="study.config")
+        else:
+            cfg = ("", "")
         return cls(model=st.get("model", "traction-swing"),
+                   config_name=cfg[0], config_text=cfg[1],
                    preset=st.get("preset"), kind=kind,
                    variables=tuple(variables), base=_freeze(_flatten(raw.get("base", {}))),
                    samples=st.get("samples"), seed=int(st.get("seed", 0)),
@@ -249,6 +278,8 @@ class StudyDefinition:
             st["samples"] = self.samples
         if self.seeds is not None:
             st["seeds"] = self.seeds
+        if self.config_name:
+            st["config"] = {"name": self.config_name, "text": self.config_text}
         return {"study": st, "base": dict(self.base),
                 "variables": [v.as_dict() for v in self.variables]}
 
@@ -256,6 +287,21 @@ class StudyDefinition:
         return json.dumps(self.to_dict(), sort_keys=True)
 
     # -- expansion ----------------------------------------------------------------------
+
+    @property
+    def config(self):
+        """The user configuration as a :class:`~shearer.config.loader.ConfigText` (what
+        the models' ``load`` take as their path), or None for the preset."""
+        if not self.config_name:
+            return None
+        from ..config.loader import ConfigText
+
+        return ConfigText(self.config_name, self.config_text)
+
+    @property
+    def source(self) -> str:
+        """What the runs start from, for messages: ``preset NAME`` or the file's name."""
+        return self.config_name or f"preset {self.preset}"
 
     @property
     def base_overrides(self) -> dict[str, Any]:
@@ -304,6 +350,13 @@ class StudyDefinition:
                     params["seed"] = float(s)
                 yield Run(index, run_id(self.model, self.preset, over), params, over)
                 index += 1
+
+
+def _read_config(path: str | Path) -> tuple[str, str]:
+    from ..config.loader import ConfigText
+
+    c = ConfigText.read(path)
+    return c.name, c.text
 
 
 def run_id(model: str, preset: str, overrides: dict) -> str:

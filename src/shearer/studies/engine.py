@@ -119,15 +119,17 @@ def _model(name: str) -> ModelSpec:
 # --- the task ----------------------------------------------------------------------------
 
 
-def execute_run(model: str, preset: str, overrides: dict, keep_histories: bool = False) -> dict:
+def execute_run(model: str, preset: str, overrides: dict, keep_histories: bool = False,
+                config=None) -> dict:
     """One whole run on a worker. Never raises for a bad parameter or a diverged run:
     returns ``{"status": "failed", "error": message}`` instead (exceptions of the
-    toolkit do not all survive pickling, and the study must go on)."""
+    toolkit do not all survive pickling, and the study must go on). ``config``: the
+    study's user configuration (a ``ConfigText``), used instead of ``preset``."""
     t0 = time.perf_counter()
     spec = _model(model)
     try:
         load, run = spec.functions()
-        res = run(load(preset, None, overrides))
+        res = run(load(preset, config, overrides))
     except ShearerError as exc:
         return {"status": "failed", "error": f"{type(exc).__name__}: {exc}",
                 "elapsed_s": time.perf_counter() - t0}
@@ -416,7 +418,7 @@ def _check_keys(definition: StudyDefinition, loaded) -> None:
             what = (f"variable {names[key]!r} sets {key!r}, which"
                     if key in names and names[key] != key else f"{key!r}")
             raise ConfigError(f"{what} is not a setting of the {definition.model} "
-                              f"configuration (preset {definition.preset})",
+                              f"configuration ({definition.source})",
                               key=names.get(key, key))
 
 
@@ -436,7 +438,8 @@ def run_study(definition: StudyDefinition, out_dir: str | Path, workers: int | N
     t0 = time.perf_counter()
     spec = _model(definition.model)
     load, _ = spec.functions()
-    loaded = load(definition.preset, None, definition.base_overrides)  # bad base: fail now
+    config = definition.config
+    loaded = load(definition.preset, config, definition.base_overrides)  # bad base: fail now
     _check_keys(definition, loaded)  # a misspelt variable: fail now, not in every run
     dofs, _ = spec.dofs(loaded)
     out_dir = Path(out_dir)
@@ -462,7 +465,8 @@ def run_study(definition: StudyDefinition, out_dir: str | Path, workers: int | N
 
             with _client(workers, scheduler, len(todo)) as client:
                 futures = {client.submit(execute_run, definition.model, definition.preset,
-                                         r.overrides, keep_histories, key=f"run-{r.run_id}",
+                                         r.overrides, keep_histories, config,
+                                         key=f"run-{r.run_id}",
                                          retries=2, pure=False): r for r in todo}
                 for fut in as_completed(list(futures), loop=client.loop):
                     r = futures.pop(fut)

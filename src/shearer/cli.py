@@ -334,7 +334,8 @@ def _duration_overrides(model: str, duration: float | None) -> dict:
 
 
 def _sweep(model: str, out: Path | None, vary, study, kind, samples, seeds, workers,
-           scheduler, keep_histories, resume: Path | None, duration, preset, config=None):
+           scheduler, keep_histories, resume: Path | None, duration, preset, config=None,
+           host: str = "127.0.0.1", dashboard: int | None = None):
     import json
 
     from .plots.study import plot_sweep
@@ -379,8 +380,12 @@ def _sweep(model: str, out: Path | None, vary, study, kind, samples, seeds, work
                                                 preset=preset, config=config,
                                                 base=_duration_overrides(model, duration),
                                                 samples=samples, seeds=seeds)
+    if scheduler is not None:
+        dashboard = None  # an existing cluster's dashboard is its scheduler's
     res = run_study(definition, out, workers=workers, scheduler=scheduler,
-                    keep_histories=keep_histories, resume=resume is not None)
+                    keep_histories=keep_histories, resume=resume is not None, host=host,
+                    dashboard=dashboard,
+                    on_start=lambda text: out_console.print(f"  {text}", highlight=False))
     out_console.print(f"  runs: {res.n_runs} ({res.n_done} done, {res.n_failed} failed, "
                       f"{res.n_computed} computed now) in {res.wall_s:.1f} s")
     out_console.print(f"  store   {res.store}")
@@ -413,86 +418,86 @@ _SWEEP_HELP = ("NAME=start:stop:step, NAME=v1,v2 or NAME=low:high (Latin hypercu
                "NAME[unit]=... for its unit; non-numeric values (tie_rods.form=axial,bending) "
                "vary a string or boolean setting; repeat for several")
 
+# the options every `shearer sweep MODEL` takes
+_SwOut = Annotated[Path | None, typer.Option("--out", help="study folder (study.zarr, "
+                                                           "summary.*)")]
+_SwStudy = Annotated[Path | None, typer.Option(help="study file (TOML, docs/studies.md)")]
+_SwKind = Annotated[str | None, typer.Option(help="single, grid, lhs or monte-carlo")]
+_SwSamples = Annotated[int | None, typer.Option(help="Latin-hypercube samples")]
+_SwSeeds = Annotated[int | None, typer.Option(help="repeat every point over N load seeds")]
+_SwWorkers = Annotated[int | None, typer.Option(help="local dask workers")]
+_SwScheduler = Annotated[str | None, typer.Option(help="existing dask scheduler, "
+                                                       "tcp://HOST:PORT")]
+_SwHost = Annotated[str, typer.Option(help="interface the embedded scheduler and dashboard "
+                                           "listen on (default loopback only)")]
+_SwDashboard = Annotated[bool, typer.Option("--dashboard/--no-dashboard",
+                                            help="dask's dashboard for the embedded cluster")]
+_SwDashPort = Annotated[int, typer.Option(help="dashboard port (0: any free one)")]
+_SwHistories = Annotated[bool, typer.Option("--keep-histories",
+                                            help="store every run's time histories")]
+_SwResume = Annotated[Path | None, typer.Option(help="continue the interrupted study in "
+                                                     "this folder")]
+_SwDuration = Annotated[float | None, typer.Option(help="simulated time per run, s")]
+_SwConfig = Annotated[Path | None, typer.Option(help="configuration file (TOML) to vary "
+                                                     "instead of the preset")]
+
 
 @sweep_app.command("cutting-arm")
 @handles_errors
 def sweep_cutting_arm(
-    out: Annotated[Path | None, typer.Option("--out", help="study folder (study.zarr, "
-                                                           "summary.*)")] = None,
+    out: _SwOut = None,
     vary: Annotated[list[str] | None, typer.Option(help=(
         "NAME=start:stop:step, NAME=v1,v2 or NAME=low:high (Latin hypercube); NAME: any "
         "dotted preset key, e.g. load.drum_speed, groups.1.stiffness, arm.arm_angle[deg]; "
         "repeat for several"))] = None,
-    study: Annotated[Path | None, typer.Option(help="study file (TOML, docs/studies.md)")] = None,
-    kind: Annotated[str | None, typer.Option(help="single, grid or lhs")] = None,
-    samples: Annotated[int | None, typer.Option(help="Latin-hypercube samples")] = None,
-    workers: Annotated[int | None, typer.Option(help="local dask workers")] = None,
-    scheduler: Annotated[str | None, typer.Option(help="existing dask scheduler, "
-                                                       "tcp://HOST:PORT")] = None,
-    keep_histories: Annotated[bool, typer.Option("--keep-histories")] = False,
-    resume: Annotated[Path | None, typer.Option(help="continue the interrupted study in "
-                                                     "this folder")] = None,
-    duration: Annotated[float | None, typer.Option(help="simulated time per run, s")] = None,
-    preset: Annotated[str | None, typer.Option(help="preset name")] = None,
-    config: Annotated[Path | None, typer.Option(help="configuration file (TOML) to vary "
-                                                   "instead of the preset")] = None,
+    study: _SwStudy = None, kind: Annotated[str | None, typer.Option(
+        help="single, grid or lhs")] = None,
+    samples: _SwSamples = None, workers: _SwWorkers = None, scheduler: _SwScheduler = None,
+    host: _SwHost = "127.0.0.1", dashboard: _SwDashboard = True,
+    dashboard_port: _SwDashPort = 8787, keep_histories: _SwHistories = False,
+    resume: _SwResume = None, duration: _SwDuration = None, preset: _Preset = None,
+    config: _SwConfig = None,
 ):
     """Sweeps of the cutting-arm model (002): every run simulates all stiffness/damping
     groups; statistics per group (theta_g1, theta_g2, ...), transient and steady period
     included."""
     _sweep("cutting-arm", out, vary, study, kind, samples, None, workers, scheduler,
-           keep_histories, resume, duration, preset, config)
+           keep_histories, resume, duration, preset, config,
+           host, dashboard_port if dashboard else None)
 
 
 @sweep_app.command("traction-swing")
 @handles_errors
 def sweep_traction_swing(
-    out: Annotated[Path | None, typer.Option("--out", help="study folder (study.zarr, "
-                                                           "summary.*)")] = None,
-    vary: Annotated[list[str] | None, typer.Option(help=_SWEEP_HELP)] = None,
-    study: Annotated[Path | None, typer.Option(help="study file (TOML, docs/studies.md)")] = None,
-    kind: Annotated[str | None, typer.Option(help="single, grid, lhs or monte-carlo")] = None,
-    samples: Annotated[int | None, typer.Option(help="Latin-hypercube samples")] = None,
-    seeds: Annotated[int | None, typer.Option(help="repeat every point over N load seeds")] = None,
-    workers: Annotated[int | None, typer.Option(help="local dask workers")] = None,
-    scheduler: Annotated[str | None, typer.Option(help="existing dask scheduler, "
-                                                       "tcp://HOST:PORT")] = None,
-    keep_histories: Annotated[bool, typer.Option("--keep-histories")] = False,
-    resume: Annotated[Path | None, typer.Option(help="continue the interrupted study in "
-                                                     "this folder")] = None,
-    duration: Annotated[float | None, typer.Option(help="simulated time per run, s")] = None,
-    preset: Annotated[str | None, typer.Option(help="preset name")] = None,
-    config: Annotated[Path | None, typer.Option(help="configuration file (TOML) to vary "
-                                                   "instead of the preset")] = None,
+    out: _SwOut = None, vary: Annotated[list[str] | None, typer.Option(help=_SWEEP_HELP)] = None,
+    study: _SwStudy = None, kind: _SwKind = None, samples: _SwSamples = None,
+    seeds: _SwSeeds = None, workers: _SwWorkers = None, scheduler: _SwScheduler = None,
+    host: _SwHost = "127.0.0.1", dashboard: _SwDashboard = True,
+    dashboard_port: _SwDashPort = 8787, keep_histories: _SwHistories = False,
+    resume: _SwResume = None, duration: _SwDuration = None, preset: _Preset = None,
+    config: _SwConfig = None,
 ):
     """Sweeps and Monte Carlo runs of the traction-swing model on dask (000 Fig. 9)."""
     _sweep("traction-swing", out, vary, study, kind, samples, seeds, workers, scheduler,
-           keep_histories, resume, duration, preset, config)
+           keep_histories, resume, duration, preset, config,
+           host, dashboard_port if dashboard else None)
 
 
 @sweep_app.command("vertical-pitch")
 @handles_errors
 def sweep_vertical_pitch(
-    out: Annotated[Path | None, typer.Option("--out", help="study folder (study.zarr, "
-                                                           "summary.*)")] = None,
-    vary: Annotated[list[str] | None, typer.Option(help=_SWEEP_HELP)] = None,
-    study: Annotated[Path | None, typer.Option(help="study file (TOML, docs/studies.md)")] = None,
-    kind: Annotated[str | None, typer.Option(help="single, grid, lhs or monte-carlo")] = None,
-    samples: Annotated[int | None, typer.Option(help="Latin-hypercube samples")] = None,
-    seeds: Annotated[int | None, typer.Option(help="repeat every point over N load seeds")] = None,
-    workers: Annotated[int | None, typer.Option(help="local dask workers")] = None,
-    scheduler: Annotated[str | None, typer.Option(help="existing dask scheduler")] = None,
-    keep_histories: Annotated[bool, typer.Option("--keep-histories")] = False,
-    resume: Annotated[Path | None, typer.Option(help="continue the interrupted study in "
-                                                     "this folder")] = None,
-    duration: Annotated[float | None, typer.Option(help="simulated time per run, s")] = None,
-    preset: Annotated[str | None, typer.Option(help="preset name")] = None,
-    config: Annotated[Path | None, typer.Option(help="configuration file (TOML) to vary "
-                                                   "instead of the preset")] = None,
+    out: _SwOut = None, vary: Annotated[list[str] | None, typer.Option(help=_SWEEP_HELP)] = None,
+    study: _SwStudy = None, kind: _SwKind = None, samples: _SwSamples = None,
+    seeds: _SwSeeds = None, workers: _SwWorkers = None, scheduler: _SwScheduler = None,
+    host: _SwHost = "127.0.0.1", dashboard: _SwDashboard = True,
+    dashboard_port: _SwDashPort = 8787, keep_histories: _SwHistories = False,
+    resume: _SwResume = None, duration: _SwDuration = None, preset: _Preset = None,
+    config: _SwConfig = None,
 ):
     """Sweeps of the vertical-pitch model (001 Fig. 8; modes calibrated to Table 7)."""
     _sweep("vertical-pitch", out, vary, study, kind, samples, seeds, workers, scheduler,
-           keep_histories, resume, duration, preset, config)
+           keep_histories, resume, duration, preset, config,
+           host, dashboard_port if dashboard else None)
 
 
 def _print_summary(summary, paths):

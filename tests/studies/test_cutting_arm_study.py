@@ -88,6 +88,7 @@ def test_cli_sweep_cutting_arm(tmp_path):
     r = CliRunner().invoke(app, ["sweep", "cutting-arm", "--vary", "load.drum_speed=3,3.5",
                                  "--duration", "12", "--workers", "1", "--out", str(tmp_path)])
     assert r.exit_code == 0, r.output
+    assert "cluster tcp://127.0.0.1:" in r.output and "dashboard http://127.0.0.1:" in r.output
     s = pd.read_csv(tmp_path / "summary.csv")
     assert len(s) == 2 * 4 and (s.status == "done").all()
     T = s.groupby("load.drum_speed").steady_period_s.mean()

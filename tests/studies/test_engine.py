@@ -245,3 +245,36 @@ def test_workers_start_without_dask_trim_threshold(tmp_path, monkeypatch):
     assert seen["MALLOC_TRIM_THRESHOLD_"] == 0.0
     assert seen["OMP_NUM_THREADS"] == 1.0
     assert dict(os.environ) == before
+
+
+def test_scheduler_and_dashboard_listen_on_loopback(tmp_path):
+    """The embedded cluster's scheduler and dashboard bind 127.0.0.1 only (dask binds a
+    dashboard given as ':PORT' to every interface), the dashboard answers, and on_start
+    says where it is."""
+    import urllib.request
+
+    import psutil
+
+    from shearer.studies import StudyDefinition, run_study
+
+    told, seen = [], {}
+
+    def check(run, out):  # on the client, while the cluster is up
+        if seen:
+            return
+        link = told[0].split("dashboard ")[1]
+        seen["health"] = urllib.request.urlopen(link.replace("/status", "/health"),
+                                                timeout=10).read()
+        seen["listen"] = {c.laddr.ip for c in psutil.Process().net_connections("inet")
+                          if c.status == psutil.CONN_LISTEN}
+
+    d = StudyDefinition.from_specs(["fault.x=1,2"], kind="single",
+                                   model="python:shearer.studies._faults", preset="none")
+    res = run_study(d, tmp_path / "study", workers=1, progress=False, dashboard=0,
+                    on_start=told.append, on_result=check)
+    assert res.n_done == 2
+    assert told[0].startswith("cluster tcp://127.0.0.1:") and "http://127.0.0.1:" in told[0]
+    assert seen["health"] == b"ok"
+    assert seen["listen"] == {"127.0.0.1"}
+    with pytest.raises(ConfigError, match="existing cluster"):
+        run_study(d, tmp_path / "other", scheduler="tcp://127.0.0.1:1", dashboard=0)

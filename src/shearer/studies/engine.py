@@ -307,7 +307,12 @@ class StudyResult:
 
 
 @contextlib.contextmanager
-def _client(workers: int | None, scheduler: str | None, n_tasks: int):
+def _client(workers: int | None, scheduler: str | None, n_tasks: int,
+            host: str = "127.0.0.1", dashboard: int | None = None):
+    """A client of ``scheduler``, or of an embedded LocalCluster whose scheduler (and,
+    with ``dashboard`` a port, its dashboard) listens on ``host`` only: loopback unless
+    told otherwise. (dask binds a dashboard given as ``":PORT"`` to every interface,
+    so the address is always given with its host.)"""
     from distributed import Client, LocalCluster
 
     if scheduler is not None:
@@ -334,7 +339,8 @@ def _client(workers: int | None, scheduler: str | None, n_tasks: int):
     try:
         with dask.config.set({"distributed.nanny.pre-spawn-environ": environ}), \
                 LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                             host="127.0.0.1", dashboard_address=None,
+                             host=host, dashboard_address=None if dashboard is None
+                             else _join_host_port(host, dashboard),
                              silence_logs=logging.ERROR) as cluster, \
                 Client(cluster, set_as_default=False) as client:
             yield client
@@ -344,6 +350,16 @@ def _client(workers: int | None, scheduler: str | None, n_tasks: int):
                 os.environ.pop(k, None)
             else:
                 os.environ[k] = v
+
+
+def _join_host_port(host: str, port: int) -> str:
+    return f"[{host}]:{port}" if ":" in host else f"{host}:{port}"
+
+
+def _dashboard_available() -> bool:
+    import importlib.util
+
+    return importlib.util.find_spec("bokeh") is not None
 
 
 class _Progress:
@@ -425,17 +441,28 @@ def _check_keys(definition: StudyDefinition, loaded) -> None:
 def run_study(definition: StudyDefinition, out_dir: str | Path, workers: int | None = None,
               scheduler: str | None = None, keep_histories: bool = False,
               resume: bool = False, progress: bool = True, retry_failed: bool = False,
-              on_result: Callable[[Run, dict], None] | None = None) -> StudyResult:
+              on_result: Callable[[Run, dict], None] | None = None,
+              host: str = "127.0.0.1", dashboard: int | None = None,
+              on_start: Callable[[str], None] | None = None) -> StudyResult:
     """Run ``definition`` on dask.distributed; results in ``out_dir/study.zarr``, then
     ``summary.csv`` and ``summary.parquet``.
 
     ``workers``: processes of the embedded LocalCluster (default: CPUs, at most the runs);
+    ``host``: the interface its scheduler listens on (default loopback); ``dashboard``: a
+    port for dask's dashboard on ``host`` (0: any free port; None: no dashboard);
+    ``on_start(text)`` is told where the cluster and its dashboard are once it is up.
     ``scheduler``: ``"tcp://HOST:PORT"`` of an existing cluster instead (its workers must
     import the same ``shearer``). ``resume``: keep the runs already in the store and
     compute the pending ones (``retry_failed``: the failed ones too). ``on_result(run,
     out)`` is called on the client after each run is stored (tests, custom reporting).
     """
     t0 = time.perf_counter()
+    if dashboard is not None and scheduler is not None:
+        raise ConfigError("the dashboard of an existing cluster is its scheduler's; "
+                          "--dashboard is for the embedded one", key="--dashboard")
+    if dashboard is not None and not _dashboard_available():
+        raise ConfigError("dask's dashboard needs bokeh (pip install 'bokeh>=3.1')",
+                          key="--dashboard")
     spec = _model(definition.model)
     load, _ = spec.functions()
     config = definition.config
@@ -463,7 +490,11 @@ def run_study(definition: StudyDefinition, out_dir: str | Path, workers: int | N
         if todo:
             from distributed import as_completed
 
-            with _client(workers, scheduler, len(todo)) as client:
+            with _client(workers, scheduler, len(todo), host, dashboard) as client:
+                if on_start is not None:
+                    link = client.dashboard_link if dashboard is not None else ""
+                    on_start(f"cluster {client.scheduler_info()['address']}"
+                             + (f", dashboard {link}" if link else ""))
                 futures = {client.submit(execute_run, definition.model, definition.preset,
                                          r.overrides, keep_histories, config,
                                          key=f"run-{r.run_id}",

@@ -382,10 +382,19 @@ def _sweep(model: str, out: Path | None, vary, study, kind, samples, seeds, work
                                                 samples=samples, seeds=seeds)
     if scheduler is not None:
         dashboard = None  # an existing cluster's dashboard is its scheduler's
-    res = run_study(definition, out, workers=workers, scheduler=scheduler,
-                    keep_histories=keep_histories, resume=resume is not None, host=host,
-                    dashboard=dashboard,
-                    on_start=lambda text: out_console.print(f"  {text}", highlight=False))
+    try:
+        res = run_study(definition, out, workers=workers, scheduler=scheduler,
+                        keep_histories=keep_histories, resume=resume is not None, host=host,
+                        dashboard=dashboard,
+                        on_start=lambda text: out_console.print(f"  {text}", highlight=False))
+    except KeyboardInterrupt:
+        from .studies.engine import STORE_NAME, store_status
+
+        done, failed, total = store_status(out / STORE_NAME)
+        err_console.print(f"[yellow]interrupted[/yellow]: {done} done and {failed} failed of "
+                          f"{total} runs are stored in {out} (summary.csv); continue with "
+                          f"`shearer sweep {model} --resume {out}`", highlight=False)
+        raise typer.Exit(130) from None
     out_console.print(f"  runs: {res.n_runs} ({res.n_done} done, {res.n_failed} failed, "
                       f"{res.n_computed} computed now) in {res.wall_s:.1f} s")
     out_console.print(f"  store   {res.store}")

@@ -278,3 +278,67 @@ def test_scheduler_and_dashboard_listen_on_loopback(tmp_path):
     assert seen["listen"] == {"127.0.0.1"}
     with pytest.raises(ConfigError, match="existing cluster"):
         run_study(d, tmp_path / "other", scheduler="tcp://127.0.0.1:1", dashboard=0)
+
+
+_KILL_SCRIPT = """
+import sys
+from shearer.studies import StudyDefinition, run_study
+if __name__ == "__main__":
+    d = StudyDefinition.from_specs(["fault.x=1:6:1"], kind="single",
+                                   model="python:shearer.studies._faults", preset="none",
+                                   base={"fault.sleep": 0.4})
+    run_study(d, sys.argv[1], workers=1, progress=False)
+"""
+
+
+def _fault_definition():
+    return StudyDefinition.from_specs(["fault.x=1:6:1"], kind="single",
+                                      model="python:shearer.studies._faults", preset="none",
+                                      base={"fault.sleep": 0.4})
+
+
+def test_killed_client_resumes_with_only_the_missing_runs(tmp_path):
+    """SIGKILL of the client and its cluster (the whole process group) mid-study: the
+    store stays readable, the runs stored before the kill are kept, and --resume computes
+    only the others."""
+    import signal
+
+    from shearer.studies.engine import store_status
+
+    script = tmp_path / "study.py"
+    script.write_text(_KILL_SCRIPT)
+    out = tmp_path / "study"
+    proc = subprocess.Popen([sys.executable, str(script), str(out)], start_new_session=True,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        deadline = time.monotonic() + 120
+        while time.monotonic() < deadline and proc.poll() is None:
+            if (out / "study.zarr").exists() and store_status(out / "study.zarr")[0] >= 2:
+                break
+            time.sleep(0.05)
+        assert proc.poll() is None, "the study ended before it could be killed"
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait(timeout=30)
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+    done, failed, total = store_status(out / "study.zarr")  # readable after the kill
+    assert total == 6 and failed == 0 and 2 <= done < 6
+    kept = zarr.open_group(str(out / "study.zarr"), mode="r")["summary"][:]
+    r = run_study(_fault_definition(), out, workers=1, progress=False, resume=True)
+    assert r.n_computed == 6 - done and r.n_done == 6
+    assert list(r.table.sort_values("fault.x")["mean"]) == [1.0, 2.0, 3.0, 4.0, 5.0, 6.0]
+    status = zarr.open_group(str(out / "study.zarr"), mode="r")["status"][:]
+    now = summary(r.store)
+    first = np.flatnonzero(np.isfinite(kept[:, 0, 0]))
+    assert np.array_equal(now[first], kept[first]) and (status == 1).all()
+
+
+def test_interrupted_study_still_writes_its_tables(tmp_path):
+    def stop(run, out):
+        raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        run_study(_fault_definition(), tmp_path, workers=1, progress=False, on_result=stop)
+    t = pd.read_csv(tmp_path / "summary.csv")
+    assert len(t) == 1 and t.status.iloc[0] == "done"  # the run stored before Ctrl-C

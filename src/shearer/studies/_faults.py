@@ -5,12 +5,14 @@ overrides, and a switch that kills the worker process on the first attempt of a 
 Overrides: ``fault.x`` (float, the result), ``fault.crash_marker`` (path): when given and the file
 does not exist yet, the run creates it and ends its process with ``os._exit`` -- a worker
 dying mid-run; the retry finds the file and completes. ``fault.report_env`` (a variable
-name): the result is 1 when the worker's environment has it, else 0.
+name): the result is 1 when the worker's environment has it, else 0. ``fault.sleep``
+(s): the run takes that long (a client can be killed mid-study).
 """
 
 from __future__ import annotations
 
 import os
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -45,6 +47,7 @@ def run(loaded: _Loaded) -> _Result:
     if marker and not Path(marker).exists():
         Path(marker).write_text("crashed once")
         os._exit(3)  # the worker process dies mid-run
+    time.sleep(float(loaded.overrides.get("fault.sleep", 0.0)))  # a run that takes time
     x = float(loaded.overrides.get("fault.x", 0.0))
     if loaded.overrides.get("fault.report_env"):  # 1 where the worker has the variable
         x = float(str(loaded.overrides["fault.report_env"]) in os.environ)

@@ -511,8 +511,12 @@ def run_study(definition: StudyDefinition, out_dir: str | Path, workers: int | N
                     bar.update(out["status"] == "done")
                     if on_result is not None:
                         on_result(r, out)
-    finally:
+    except BaseException:  # Ctrl-C, a callback's error, ...: tables of what is stored
         bar.close()
+        with contextlib.suppress(Exception):
+            write_tables(path, out_dir)
+        raise
+    bar.close()
     csv, pq = write_tables(path, out_dir)
     table = read_table(path)
     status = root["status"][:]
@@ -520,6 +524,15 @@ def run_study(definition: StudyDefinition, out_dir: str | Path, workers: int | N
                        n_runs=len(runs), n_done=int(np.sum(status == DONE)),
                        n_failed=int(np.sum(status == FAILED)), n_computed=computed,
                        wall_s=time.perf_counter() - t0)
+
+
+def store_status(store: str | Path) -> tuple[int, int, int]:
+    """(done, failed, total) runs of a study store; (0, 0, 0) where there is none yet."""
+    try:
+        status = _open_store(Path(store))["status"][:]
+    except ConfigError:
+        return 0, 0, 0
+    return int(np.sum(status == DONE)), int(np.sum(status == FAILED)), int(status.size)
 
 
 def open_store(store: str | Path):

@@ -475,38 +475,35 @@ def sweep_cutting_arm(
            host, dashboard_port if dashboard else None)
 
 
-@sweep_app.command("traction-swing")
-@handles_errors
-def sweep_traction_swing(
-    out: _SwOut = None, vary: Annotated[list[str] | None, typer.Option(help=_SWEEP_HELP)] = None,
-    study: _SwStudy = None, kind: _SwKind = None, samples: _SwSamples = None,
-    seeds: _SwSeeds = None, workers: _SwWorkers = None, scheduler: _SwScheduler = None,
-    host: _SwHost = "127.0.0.1", dashboard: _SwDashboard = True,
-    dashboard_port: _SwDashPort = 8787, keep_histories: _SwHistories = False,
-    resume: _SwResume = None, duration: _SwDuration = None, preset: _Preset = None,
-    config: _SwConfig = None,
-):
-    """Sweeps and Monte Carlo runs of the traction-swing model on dask (000 Fig. 9)."""
-    _sweep("traction-swing", out, vary, study, kind, samples, seeds, workers, scheduler,
-           keep_histories, resume, duration, preset, config,
-           host, dashboard_port if dashboard else None)
+def _machine_sweep(model: str, doc: str):
+    """The `shearer sweep MODEL` command of a machine model (the options are the same)."""
+
+    def command(
+        out: _SwOut = None,
+        vary: Annotated[list[str] | None, typer.Option(help=_SWEEP_HELP)] = None,
+        study: _SwStudy = None, kind: _SwKind = None, samples: _SwSamples = None,
+        seeds: _SwSeeds = None, workers: _SwWorkers = None, scheduler: _SwScheduler = None,
+        host: _SwHost = "127.0.0.1", dashboard: _SwDashboard = True,
+        dashboard_port: _SwDashPort = 8787, keep_histories: _SwHistories = False,
+        resume: _SwResume = None, duration: _SwDuration = None, preset: _Preset = None,
+        config: _SwConfig = None,
+    ):
+        _sweep(model, out, vary, study, kind, samples, seeds, workers, scheduler,
+               keep_histories, resume, duration, preset, config,
+               host, dashboard_port if dashboard else None)
+
+    command.__doc__ = doc
+    command.__name__ = f"sweep_{model.replace('-', '_')}"
+    sweep_app.command(model)(handles_errors(command))
+    return command
 
 
-@sweep_app.command("vertical-pitch")
-@handles_errors
-def sweep_vertical_pitch(
-    out: _SwOut = None, vary: Annotated[list[str] | None, typer.Option(help=_SWEEP_HELP)] = None,
-    study: _SwStudy = None, kind: _SwKind = None, samples: _SwSamples = None,
-    seeds: _SwSeeds = None, workers: _SwWorkers = None, scheduler: _SwScheduler = None,
-    host: _SwHost = "127.0.0.1", dashboard: _SwDashboard = True,
-    dashboard_port: _SwDashPort = 8787, keep_histories: _SwHistories = False,
-    resume: _SwResume = None, duration: _SwDuration = None, preset: _Preset = None,
-    config: _SwConfig = None,
-):
-    """Sweeps of the vertical-pitch model (001 Fig. 8; modes calibrated to Table 7)."""
-    _sweep("vertical-pitch", out, vary, study, kind, samples, seeds, workers, scheduler,
-           keep_histories, resume, duration, preset, config,
-           host, dashboard_port if dashboard else None)
+sweep_traction_swing = _machine_sweep(
+    "traction-swing", "Sweeps and Monte Carlo runs of the traction-swing model on dask "
+    "(000 Fig. 9).")
+sweep_vertical_pitch = _machine_sweep(
+    "vertical-pitch", "Sweeps of the vertical-pitch model (001 Fig. 8; modes calibrated to "
+    "Table 7).")
 
 
 def _print_summary(summary, paths):

@@ -387,6 +387,12 @@ def _sweep(model: str, out: Path | None, vary, study, kind, samples, seeds, work
                         keep_histories=keep_histories, resume=resume is not None, host=host,
                         dashboard=dashboard,
                         on_start=lambda text: out_console.print(f"  {text}", highlight=False))
+    except ConfigError as exc:  # say where the definition came from
+        if exc.file:
+            raise
+        where = (str(study) if study is not None else
+                 str(out / "study.zarr") if resume is not None else "command line")
+        raise ConfigError(exc.reason, file=where, key=exc.key) from None
     except KeyboardInterrupt:
         from .studies.engine import STORE_NAME, store_status
 

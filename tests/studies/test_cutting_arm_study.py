@@ -129,3 +129,17 @@ def test_study_of_a_user_configuration_file(tmp_path):
     r = CliRunner().invoke(app, ["sweep", "cutting-arm", "--config", str(cfg), "--vary",
                                  "load.drum_speed=3,3.5", "--out", str(tmp_path / "x")])
     assert r.exit_code == 2 and "cannot read the file" in r.output
+
+
+def test_cli_names_where_a_bad_variable_came_from(tmp_path):
+    r = CliRunner().invoke(app, ["sweep", "cutting-arm", "--vary", "speed=2,3", "--out",
+                                 str(tmp_path / "a")])
+    assert r.exit_code == 2 and "command line: speed:" in r.output
+    study = tmp_path / "s.toml"
+    study.write_text('[study]\nmodel = "cutting-arm"\n[vary]\n"groups.9.damping" = [1, 2]\n')
+    r = CliRunner().invoke(app, ["sweep", "cutting-arm", "--study", str(study), "--out",
+                                 str(tmp_path / "b")])
+    squeeze = "".join  # the console wraps long lines
+    assert r.exit_code == 2
+    assert squeeze(f"{study}: groups.9.damping:".split()) in squeeze(r.output.split())
+    assert not (tmp_path / "a" / "study.zarr").exists()

@@ -55,6 +55,14 @@ Reconstruction decisions:
   parts moves upper and lower bars alike); ``lever="spacing"`` with ``a`` gives the
   Eq. (5)-(8) form. Velocities through the same (linear) function give the damper
   deflection rate of Eq. (3).
+* **What the vertical-pitch model uses** (decision R3, docs/models/vertical_pitch.md and
+  vertical_pitch_matrices.md): levers ``-a/2`` for the upper bars and ``+a/2`` for the
+  lower bars, ``a = vertical.tie_bar_spacing``; with one lever on every bar the traction
+  part's pitch was held only by differences between the levers, which made a spurious
+  8.75 Hz heave-pitch mode. The default here stays the printed Eq. (2) form (one lever,
+  ``l_c/2``, on every bar) so that the functions reproduce the paper's formula as
+  printed; build the model's deflections with ``lever="spacing"`` and the sign of the
+  bar's side.
 * **Units**: Table 2 and the conditions are in mm; here m.
 
 Numbers (solid M56 bar, I = 4.827e-7 m^4, E = 2.1e11 Pa; :func:`tie_bar_table`):

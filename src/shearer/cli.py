@@ -406,6 +406,8 @@ def _sweep(model: str, out: Path | None, vary, study, kind, samples, seeds, work
     out_console.print(f"  store   {res.store}")
     out_console.print(f"  summary {res.summary_csv}")
     out_console.print(f"  summary {res.summary_parquet}")
+    if res.seeds_csv is not None:
+        out_console.print(f"  seeds   {res.seeds_csv} (spread over the load seeds)")
     failed = res.table[res.table.status == "failed"]
     if not failed.empty:
         errors = failed.error.value_counts()
@@ -418,6 +420,8 @@ def _sweep(model: str, out: Path | None, vary, study, kind, samples, seeds, work
     if definition.kind == "single" and not done.empty:
         stats, figure = _SWEEP_FIGURES.get(model, (("rms",), ""))
         for name in definition.param_names:
+            if name == "seed":  # the seeds make the spread (error bars), not an axis
+                continue
             sel = done[done[name].notna()]
             if sel[name].nunique() > 1:
                 title = f"{model}: {', '.join(stats)} against {name}" + (

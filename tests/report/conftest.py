@@ -53,7 +53,9 @@ def make_run(folder, duration=20.0, dt=1e-4, seed=0):
     return ds
 
 
-def make_study(folder):
+def make_study(folder, seeds: int = 0):
+    """A study folder (store attributes and summary.csv); ``seeds``: every point repeated
+    over that many load seeds, rms scaled by (1 + 0.01 seed)."""
     import zarr
 
     folder.mkdir(parents=True, exist_ok=True)
@@ -68,11 +70,15 @@ def make_study(folder):
                     "preset": EVIL, **{k: v for k, v in _attrs().items()
                                        if k == "provenance_json"}, "n_runs": "4"})
     rows = []
-    for i, (v, h) in enumerate([(2, 3), (2, 4), (3, 3), (3, 4)]):
+    points = [(v, h, k) for v, h in [(2, 3), (2, 4), (3, 3), (3, 4)]
+              for k in (range(seeds) if seeds else [None])]
+    for i, (v, h, k) in enumerate(points):
         for d in ("x4", "gamma2"):
             rows.append({"run_index": i, "run_id": f"r{i}", "speed": v, "hardness": h,
+                         **({} if k is None else {"seed": k}),
                          "status": "done", "error": "", "dof": d, "unit": "m",
-                         "rms": v * h * 1e-3, "dominant_hz": 10.0 + v})
+                         "rms": v * h * 1e-3 * (1 + 0.01 * (k or 0)),
+                         "dominant_hz": 10.0 + v})
     write_csv(pd.DataFrame(rows), folder / "summary.csv")
 
 

@@ -42,6 +42,7 @@ def wait_for_report(driver, uri, timeout):
 def test_report_renders_in_headless_chromium(tmp_path):
     make_run(tmp_path / "run", duration=4.0, dt=1e-3)
     make_study(tmp_path / "study")
+    make_study(tmp_path / "study_seeds", seeds=3)  # the spread figures render too
     path = write_report(tmp_path)
     driver = browser_or_skip()
     try:

@@ -4,7 +4,7 @@ import time
 from html import escape as html_escape
 
 import pytest
-from conftest import EVIL, EVIL_FILE, make_run
+from conftest import EVIL, EVIL_FILE, make_run, make_study
 from typer.testing import CliRunner
 
 from shearer.cli import app
@@ -69,6 +69,22 @@ def test_study_report_plots_every_statistic_against_every_parameter(study_folder
     assert all(len(t["x"]) == 4 for t in rms_speed["data"])
 
 
+def test_study_over_load_seeds_shows_the_spread(tmp_path):
+    """A study with seeds gets the spread table and, for each statistic that is a
+    magnitude, every seed's deviation from the mean of its DOF (here rms: 0, +1, +2 %
+    around +1 %, i.e. -0.99, 0, +0.99 %; dominant_hz does not vary)."""
+    make_study(tmp_path / "mc", seeds=3)
+    html = build_report(tmp_path / "mc")
+    assert "Spread over the load seeds" in html and "sem = std / sqrt(n)" in html
+    figs = {f["layout"]["title"]["text"]: f for f in _figures(html)}
+    rms = figs["rms: deviation from the mean over the seeds (speed = 2, hardness = 3)"]
+    (trace,) = rms["data"]
+    assert sorted(set(trace["x"])) == ["gamma2", "x4"] and len(trace["y"]) == 6
+    assert sorted(round(y, 2) for y in trace["y"]) == [-0.99, -0.99, 0.0, 0.0, 0.99, 0.99]
+    dom = figs["dominant_hz: deviation from the mean over the seeds (speed = 2, hardness = 3)"]
+    assert set(dom["data"][0]["y"]) == {0.0}
+
+
 def test_twenty_second_13_dof_run_gives_a_small_report(tmp_path):
     ds = make_run(tmp_path / "big", duration=20.0, dt=1e-4)
     t0 = time.perf_counter()
@@ -109,3 +125,28 @@ def test_report_command_and_run_report_flag(tmp_path, run_folder):
     assert r.exit_code == 0, r.output
     html = (out / "report.html").read_text()
     assert "yang2018-cutting-arm" in html and "theta_acc" in html
+
+
+def test_study_over_a_categorical_setting(tmp_path):
+    """A string setting varied by name: the plots take its labels as x, in the order the
+    study gave them (it once failed converting 'newmark' to float)."""
+    import zarr
+
+    folder = tmp_path / "cat"
+    folder.mkdir()
+    g = zarr.open_group(str(folder / "study.zarr"), mode="w")
+    definition = {"study": {"kind": "single", "model": "traction-swing", "name": "solver"},
+                  "base": {}, "variables": [{"name": "simulation.solver",
+                                             "key": "simulation.solver", "unit": "",
+                                             "labels": ["newmark", "hht"], "values": [0, 1]}]}
+    g.attrs.update({"study_definition": json.dumps(definition), "model": "traction-swing",
+                    "preset": "mg500-1130wd", "n_runs": "2"})
+    import pandas as pd
+
+    pd.DataFrame([{"run_index": i, "run_id": f"r{i}", "simulation.solver": lab,
+                   "status": "done", "error": "", "dof": "x4", "unit": "m", "rms": 1.0 + i}
+                  for i, lab in enumerate(["newmark", "hht"])]).to_csv(folder / "summary.csv",
+                                                                      index=False)
+    figs = _figures(build_report(folder))
+    (f,) = [f for f in figs if f["layout"]["title"]["text"] == "rms against simulation.solver"]
+    assert f["data"][0]["x"] == ["newmark", "hht"] and f["data"][0]["y"] == [1.0, 2.0]

@@ -30,13 +30,25 @@ def _panels(df, statistics):
 
 def plot_sweep(df, variable: str, statistics, path: Path, title: str = "") -> Path:
     """``statistics`` of each DOF of the study table ``df`` (done runs, ``variable``
-    varied) against ``variable``; numeric or categorical x."""
+    varied) against ``variable``; numeric or categorical x. With several load seeds per
+    point: the mean over the seeds with bars of one standard deviation."""
     panels = _panels(df, statistics)
     fig, axes = plt.subplots(1, len(panels), figsize=(6 * len(panels), 4), squeeze=False)
     for ax, (stat, unit, dofs) in zip(axes[0], panels, strict=True):
         scale, shown = _SCALE.get(unit, (1.0, unit)) if unit else (1.0, _OWN_UNIT[stat])
+        seeds = "seed" in df and df["seed"].nunique() > 1
         for d in dofs:
-            sel = df[df.dof == d].sort_values(variable)
+            sel = df[df.dof == d]
+            # categorical labels keep the order of the runs (the definition's), numbers sort
+            numeric = sel[variable].dtype != object
+            if seeds:  # mean over the load seeds, bars: +- one standard deviation
+                g = sel.groupby(variable, sort=numeric)[stat]
+                m, sd = g.mean(), g.std()
+                x = m.index.astype(str) if m.index.dtype == object else m.index
+                ax.errorbar(x, m * scale, yerr=sd * scale, fmt="o-", ms=3, capsize=2,
+                            label=d)
+                continue
+            sel = sel.sort_values(variable) if numeric else sel
             ax.plot(sel[variable].astype(str) if sel[variable].dtype == object
                     else sel[variable], sel[stat] * scale, "o-", ms=3, label=d)
         ax.set_xlabel(variable)

@@ -7,6 +7,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 
 from ..errors import ConfigError
@@ -82,20 +83,77 @@ def study_sections(page: Page, folder: Path, title: str, root: Path | None = Non
     if not params or done.empty:
         page.text("Nothing to plot: no varied parameter with finished runs.")
     mode = "lines+markers" if info.get("kind") == "single" else "markers"
+    labels = {v["name"]: list(v["labels"]) for v in variables
+              if isinstance(v, dict) and v.get("labels")}
     for p in params:
+        # a categorical variable keeps the order it was given in, not the alphabet's
+        order = ({lab: i for i, lab in enumerate(labels[p])}.get if p in labels else None)
         for s in stats:
             traces = []
             for dof, sel in done.groupby("dof", sort=False) if "dof" in done else [("", done)]:
-                sel = sel[sel[p].notna()].sort_values(p)
+                sel = sel[sel[p].notna()]
+                sel = sel.sort_values(p, key=(lambda c, o=order: c.map(o)) if order else None)
                 if sel.empty:
                     continue
-                traces.append({"type": "scatter", "mode": mode, "name": str(dof),
-                               "x": numbers(sel[p].to_numpy(float)),
+                x = (numbers(sel[p].to_numpy(float)) if pd.api.types.is_numeric_dtype(sel[p])
+                     else [str(v) for v in sel[p]])  # a categorical variable: its labels
+                traces.append({"type": "scatter", "mode": mode, "name": str(dof), "x": x,
                                "y": numbers(sel[s].to_numpy(float), 5), "marker": {"size": 5}})
             if traces:
                 page.figure(traces, {"title": {"text": f"{s} against {p}"},
                                      "xaxis": {"title": {"text": p}},
                                      "yaxis": {"title": {"text": s}}},
                             caption=f"{s} (steady window) of each DOF against {p}")
+    if "seed" in df and df["seed"].nunique() > 1 and not done.empty:
+        _seed_section(page, done, stats)
     page.raw(f"<p>Study store: <code>{esc(store.name)}</code>.</p>")
     png_section(page, folder, Path(root or folder))
+
+
+def _fmt(x) -> str:
+    return f"{x:.5g}" if isinstance(x, float) else str(x)
+
+
+def _seed_section(page: Page, done: pd.DataFrame, stats: list[str]) -> None:
+    """The spread over the load seeds: the table of summary_seeds.csv and, per
+    statistic, every realisation of every DOF with the mean and one standard deviation
+    (for each design point of a study with varied parameters: the first point)."""
+    from ..studies.spread import seed_spread
+
+    spread = seed_spread(done)
+    page.heading("Spread over the load seeds", 3)
+    n = int(done["seed"].nunique())
+    page.text(f"{n} realisations of the stochastic pick resistances per design point; "
+              "n counts the finished ones with a finite value, std is the sample standard "
+              "deviation (ddof 1), sem = std / sqrt(n). Also in summary_seeds.csv.")
+    shown = spread.map(_fmt) if hasattr(spread, "map") else spread.applymap(_fmt)
+    page.raw('<div class="scroll">' + frame_table(shown) + "</div>")
+    params = [c for c in spread.columns[:list(spread.columns).index("dof")]]
+    first = done
+    for p in params:  # one design point for the figures
+        v = done[p].dropna()
+        first = first[first[p] == v.iloc[0]] if not v.empty else first
+    where = ", ".join(f"{p} = {_fmt(first[p].iloc[0])}" for p in params if first[p].notna().any())
+    signed = []
+    for s in stats:
+        v = first[s].to_numpy(float)
+        if np.nanmin(v, initial=0.0) < 0:  # a signed statistic: no relative spread
+            signed.append(s)
+            continue
+        mean = first.groupby("dof", sort=False)[s].transform("mean").to_numpy(float)
+        ok = np.isfinite(v) & (mean > 0)
+        if not ok.any():
+            continue
+        dev = 100.0 * (v[ok] / mean[ok] - 1.0)
+        page.figure(
+            [{"type": "scatter", "mode": "markers", "name": "realisations",
+              "x": [str(d) for d in first["dof"].to_numpy()[ok]], "y": numbers(dev, 4),
+              "text": [f"seed {int(k)}" for k in first["seed"].to_numpy()[ok]],
+              "marker": {"size": 6, "opacity": 0.7}}],
+            {"title": {"text": f"{s}: deviation from the mean over the seeds"
+                               + (f" ({where})" if where else "")},
+             "xaxis": {"title": {"text": "DOF"}}, "yaxis": {"title": {"text": "%"}}},
+            caption=f"{s} of each load seed relative to the mean over the seeds of its DOF, "
+                    "in per cent (which DOFs the load's randomness moves most)")
+    if signed:
+        page.text(f"Signed statistics ({', '.join(signed)}): spread in the table only.")

@@ -11,7 +11,8 @@ from .engine import (
            run_study,
            write_tables,
 )
+from .spread import seed_spread
 
 __all__ = ["ALIASES", "KINDS", "MODELS", "Run", "StudyDefinition", "StudyResult", "Variable",
            "execute_run", "open_store", "parse_vary", "read_table", "run_study",
-           "write_tables"]
+           "seed_spread", "write_tables"]

@@ -6,7 +6,8 @@ Overrides: ``fault.x`` (float, the result), ``fault.crash_marker`` (path): when 
 does not exist yet, the run creates it and ends its process with ``os._exit`` -- a worker
 dying mid-run; the retry finds the file and completes. ``fault.report_env`` (a variable
 name): the result is 1 when the worker's environment has it, else 0. ``fault.sleep``
-(s): the run takes that long (a client can be killed mid-study).
+(s): the run takes that long (a client can be killed mid-study). With load seeds
+(``stochastic.seed``) the result is ``fault.x + seed``, a spread known in closed form.
 """
 
 from __future__ import annotations
@@ -48,7 +49,9 @@ def run(loaded: _Loaded) -> _Result:
         Path(marker).write_text("crashed once")
         os._exit(3)  # the worker process dies mid-run
     time.sleep(float(loaded.overrides.get("fault.sleep", 0.0)))  # a run that takes time
-    x = float(loaded.overrides.get("fault.x", 0.0))
+    # with load seeds (stochastic.seed) the result is x + seed: a known spread
+    x = float(loaded.overrides.get("fault.x", 0.0)) + float(
+        loaded.overrides.get("stochastic.seed", 0))
     if loaded.overrides.get("fault.report_env"):  # 1 where the worker has the variable
         x = float(str(loaded.overrides["fault.report_env"]) in os.environ)
     return _Result(pd.DataFrame([{"dof": "x", "unit": "m", "mean": x, "rms": abs(x)}]))

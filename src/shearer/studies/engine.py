@@ -52,6 +52,7 @@ STORE_NAME = "study.zarr"
 PENDING, DONE, FAILED = 0, 1, 2
 STATUS_NAMES = {PENDING: "pending", DONE: "done", FAILED: "failed"}
 HISTORY_VARS = ("displacement", "velocity", "acceleration")
+SEEDS_CSV = "summary_seeds.csv"
 
 
 @dataclass(frozen=True)
@@ -280,13 +281,21 @@ def read_table(store: str | Path) -> pd.DataFrame:
 
 
 def write_tables(store: str | Path, out_dir: str | Path | None = None) -> tuple[Path, Path]:
-    """``summary.csv`` and ``summary.parquet`` from the store (next to it by default)."""
+    """``summary.csv`` and ``summary.parquet`` from the store (next to it by default);
+    for a study over load seeds also ``summary_seeds.csv`` / ``.parquet``, the spread of
+    every statistic over the seeds (:func:`.spread.seed_spread`)."""
+    from .spread import seed_spread
+
     store = Path(store)
     out_dir = Path(out_dir) if out_dir is not None else store.parent
     df = read_table(store)
     csv, pq = out_dir / "summary.csv", out_dir / "summary.parquet"
     df.to_csv(csv, index=False)
     df.to_parquet(pq, index=False)
+    if "seed" in df.columns:
+        spread = seed_spread(df)
+        spread.to_csv(out_dir / SEEDS_CSV, index=False)
+        spread.to_parquet(out_dir / SEEDS_CSV.replace(".csv", ".parquet"), index=False)
     return csv, pq
 
 
@@ -304,6 +313,7 @@ class StudyResult:
     n_failed: int
     n_computed: int  # runs executed by this call (resume: the missing ones only)
     wall_s: float
+    seeds_csv: Path | None = None  # the spread over the load seeds (studies with seeds)
 
 
 @contextlib.contextmanager
@@ -523,7 +533,8 @@ def run_study(definition: StudyDefinition, out_dir: str | Path, workers: int | N
     return StudyResult(store=path, summary_csv=csv, summary_parquet=pq, table=table,
                        n_runs=len(runs), n_done=int(np.sum(status == DONE)),
                        n_failed=int(np.sum(status == FAILED)), n_computed=computed,
-                       wall_s=time.perf_counter() - t0)
+                       wall_s=time.perf_counter() - t0,
+                       seeds_csv=out_dir / SEEDS_CSV if "seed" in table.columns else None)
 
 
 def store_status(store: str | Path) -> tuple[int, int, int]:

@@ -2,6 +2,7 @@
 external dask cluster."""
 
 import os
+import re
 import shutil
 import socket
 import subprocess
@@ -265,8 +266,9 @@ def test_scheduler_and_dashboard_listen_on_loopback(tmp_path):
         link = told[0].split("dashboard ")[1]
         seen["health"] = urllib.request.urlopen(link.replace("/status", "/health"),
                                                 timeout=10).read()
-        seen["listen"] = {c.laddr.ip for c in psutil.Process().net_connections("inet")
-                          if c.status == psutil.CONN_LISTEN}
+        seen["listen"] = [(c.laddr.ip, c.laddr.port)
+                          for c in psutil.Process().net_connections("inet")
+                          if c.status == psutil.CONN_LISTEN]
 
     d = StudyDefinition.from_specs(["fault.x=1,2"], kind="single",
                                    model="python:shearer.studies._faults", preset="none")
@@ -275,7 +277,9 @@ def test_scheduler_and_dashboard_listen_on_loopback(tmp_path):
     assert res.n_done == 2
     assert told[0].startswith("cluster tcp://127.0.0.1:") and "http://127.0.0.1:" in told[0]
     assert seen["health"] == b"ok"
-    assert seen["listen"] == {"127.0.0.1"}
+    ports = {int(x) for x in re.findall(r"127\.0\.0\.1:(\d+)", told[0])}  # scheduler, dashboard
+    ours = {(ip, port) for ip, port in seen["listen"] if port in ports}
+    assert len(ports) == 2 and ours == {("127.0.0.1", port) for port in ports}
     with pytest.raises(ConfigError, match="existing cluster"):
         run_study(d, tmp_path / "other", scheduler="tcp://127.0.0.1:1", dashboard=0)
 

@@ -451,7 +451,8 @@ _SwHost = Annotated[str, typer.Option(help="interface the embedded scheduler and
                                            "listen on (default loopback only)")]
 _SwDashboard = Annotated[bool, typer.Option("--dashboard/--no-dashboard",
                                             help="dask's dashboard for the embedded cluster")]
-_SwDashPort = Annotated[int, typer.Option(help="dashboard port (0: any free one)")]
+_SwDashPort = Annotated[int, typer.Option(help="dashboard port (0: any free one)",
+                                           min=0, max=65535)]
 _SwHistories = Annotated[bool, typer.Option("--keep-histories",
                                             help="store every run's time histories")]
 _SwResume = Annotated[Path | None, typer.Option(help="continue the interrupted study in "

@@ -346,3 +346,19 @@ def test_interrupted_study_still_writes_its_tables(tmp_path):
         run_study(_fault_definition(), tmp_path, workers=1, progress=False, on_result=stop)
     t = pd.read_csv(tmp_path / "summary.csv")
     assert len(t) == 1 and t.status.iloc[0] == "done"  # the run stored before Ctrl-C
+
+
+def test_cluster_that_cannot_start_is_a_config_error_and_leaves_no_store(tmp_path,
+                                                                         monkeypatch):
+    import shearer.studies.engine as engine
+
+    monkeypatch.setattr(engine, "CONNECT_TIMEOUT", "2s")
+    d = StudyDefinition.from_specs(["fault.x=1,2"], kind="single",
+                                   model="python:shearer.studies._faults", preset="none")
+    with pytest.raises(ConfigError, match="cannot reach the dask scheduler"):
+        run_study(d, tmp_path, scheduler=f"tcp://127.0.0.1:{_free_port()}", progress=False)
+    assert not (tmp_path / "study.zarr").exists()
+    with pytest.raises(ConfigError, match="cannot start a local dask cluster on 192.0.2.1"):
+        run_study(d, tmp_path, workers=1, host="192.0.2.1", progress=False)  # TEST-NET-1
+    assert not (tmp_path / "study.zarr").exists()
+    assert run_study(d, tmp_path, workers=1, progress=False).n_done == 2  # a retry works

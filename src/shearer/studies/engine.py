@@ -53,6 +53,7 @@ PENDING, DONE, FAILED = 0, 1, 2
 STATUS_NAMES = {PENDING: "pending", DONE: "done", FAILED: "failed"}
 HISTORY_VARS = ("displacement", "velocity", "acceleration")
 SEEDS_CSV = "summary_seeds.csv"
+CONNECT_TIMEOUT = "30s"  # to reach an existing scheduler (--scheduler)
 
 
 @dataclass(frozen=True)
@@ -326,7 +327,12 @@ def _client(workers: int | None, scheduler: str | None, n_tasks: int,
     from distributed import Client, LocalCluster
 
     if scheduler is not None:
-        with Client(scheduler, set_as_default=False) as client:
+        try:
+            client = Client(scheduler, set_as_default=False, timeout=CONNECT_TIMEOUT)
+        except (OSError, TimeoutError, ValueError) as exc:
+            raise ConfigError(f"cannot reach the dask scheduler ({exc})",
+                              key="--scheduler") from None
+        with client:
             yield client
         return
     import dask
@@ -347,13 +353,17 @@ def _client(workers: int | None, scheduler: str | None, n_tasks: int,
     if trim is not None and os.environ.get("MALLOC_TRIM_THRESHOLD_") == str(trim):
         del os.environ["MALLOC_TRIM_THRESHOLD_"]
     try:
-        with dask.config.set({"distributed.nanny.pre-spawn-environ": environ}), \
-                LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                             host=host, dashboard_address=None if dashboard is None
-                             else _join_host_port(host, dashboard),
-                             silence_logs=logging.ERROR) as cluster, \
-                Client(cluster, set_as_default=False) as client:
-            yield client
+        with dask.config.set({"distributed.nanny.pre-spawn-environ": environ}):
+            try:
+                cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                                       host=host, dashboard_address=None if dashboard is None
+                                       else _join_host_port(host, dashboard),
+                                       silence_logs=logging.ERROR)
+            except (OSError, RuntimeError) as exc:  # e.g. an address this machine lacks
+                raise ConfigError(f"cannot start a local dask cluster on {host} ({exc})",
+                                  key="--host") from None
+            with cluster, Client(cluster, set_as_default=False) as client:
+                yield client
     finally:
         for k, v in saved.items():
             if v is None:
@@ -485,7 +495,8 @@ def run_study(definition: StudyDefinition, out_dir: str | Path, workers: int | N
     if path.exists() and not resume:
         raise ConfigError("a study store exists already; pass resume=True (--resume) to "
                           "complete it, or remove it", file=str(path))
-    if not path.exists():
+    created = not path.exists()
+    if created:
         _create_store(path, definition, loaded, spec)
     root = _open_store(path, definition)
     status = root["status"][:]
@@ -521,6 +532,11 @@ def run_study(definition: StudyDefinition, out_dir: str | Path, workers: int | N
                     bar.update(out["status"] == "done")
                     if on_result is not None:
                         on_result(r, out)
+    except ConfigError:  # the cluster did not start (--host, --scheduler): nothing ran
+        bar.close()
+        if created and computed == 0:  # leave no empty store that blocks the next try
+            shutil.rmtree(path, ignore_errors=True)
+        raise
     except BaseException:  # Ctrl-C, a callback's error, ...: tables of what is stored
         bar.close()
         with contextlib.suppress(Exception):

@@ -536,6 +536,9 @@ def run_study(definition: StudyDefinition, out_dir: str | Path, workers: int | N
         bar.close()
         if created and computed == 0:  # leave no empty store that blocks the next try
             shutil.rmtree(path, ignore_errors=True)
+        else:
+            with contextlib.suppress(Exception):
+                write_tables(path, out_dir)
         raise
     except BaseException:  # Ctrl-C, a callback's error, ...: tables of what is stored
         bar.close()

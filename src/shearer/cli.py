@@ -147,8 +147,7 @@ def run_cutting_arm(
                                          help="write OUT/report.html at the end")] = False,
 ):
     """Single-DOF cutting arm on the lift cylinder (paper 002)."""
-    from .config.loader import load_config
-    from .models.cutting_arm import CuttingArmConfig
+    from .models.cutting_arm import run as cutting_arm
     from .models.cutting_arm.output import write_outputs
     from .models.cutting_arm.study import run_groups
 
@@ -156,12 +155,9 @@ def run_cutting_arm(
         raise ConfigError("give --preset or --config, not both", key="--preset/--config")
     if group is not None and all_groups:
         raise ConfigError("give --group N or --all-groups, not both", key="--group")
-    loaded = load_config(
-        CuttingArmConfig, preset=None if config else (preset or "yang2018-cutting-arm"),
-        path=config, model="cutting-arm",
-        overrides=_overrides(**{"simulation.dt": dt, "simulation.duration": duration,
-                                "simulation.solver": solver}))
-    groups = sorted(int(g) for g in loaded.settings.groups) if all_groups else [group or 1]
+    loaded = cutting_arm.load(preset, config, _overrides(
+        **{"simulation.dt": dt, "simulation.duration": duration, "simulation.solver": solver}))
+    groups = cutting_arm.groups(loaded) if all_groups else [group or 1]
     try:
         result = run_groups(loaded, groups)
     except SimulationError as exc:
@@ -264,32 +260,29 @@ _Seed = Annotated[int | None, typer.Option(help="random seed of the loads")]
 _Report = Annotated[bool, typer.Option("--report", help="write OUT/report.html at the end")]
 
 
-@run_app.command("traction-swing")
-@handles_errors
-def run_traction_swing(out: _Out, preset: _Preset = None, config: _Config = None,
-                       speed: _Speed = None, hardness: _Hardness = None, pitch: _Pitch = None,
-                       duration: _Duration = None, dt: _Dt = None, seed: _Seed = None,
-                       report: _Report = False):
-    """13-DOF traction-swing model of the MG500/1130WD (paper 000)."""
-    over = _machine_overrides(speed, hardness, pitch, duration, dt, seed)
-    res, paths = _run_machine("traction-swing", out, preset, config, over)
-    if report:
-        _machine_report("traction-swing", out, preset, config, over, paths)
-    _print_machine(res, paths)
+def _machine_run(model: str, doc: str):
+    """The `shearer run MODEL` command of a machine model (the options are the same)."""
+
+    def command(out: _Out, preset: _Preset = None, config: _Config = None,
+                speed: _Speed = None, hardness: _Hardness = None, pitch: _Pitch = None,
+                duration: _Duration = None, dt: _Dt = None, seed: _Seed = None,
+                report: _Report = False):
+        over = _machine_overrides(speed, hardness, pitch, duration, dt, seed)
+        res, paths = _run_machine(model, out, preset, config, over)
+        if report:
+            _machine_report(model, out, preset, config, over, paths)
+        _print_machine(res, paths)
+
+    command.__doc__ = doc
+    command.__name__ = f"run_{model.replace('-', '_')}"
+    run_app.command(model)(handles_errors(command))
+    return command
 
 
-@run_app.command("vertical-pitch")
-@handles_errors
-def run_vertical_pitch(out: _Out, preset: _Preset = None, config: _Config = None,
-                       speed: _Speed = None, hardness: _Hardness = None, pitch: _Pitch = None,
-                       duration: _Duration = None, dt: _Dt = None, seed: _Seed = None,
-                       report: _Report = False):
-    """13-DOF vertical-pitch model of the MG500/1130WD (paper 001)."""
-    over = _machine_overrides(speed, hardness, pitch, duration, dt, seed)
-    res, paths = _run_machine("vertical-pitch", out, preset, config, over)
-    if report:
-        _machine_report("vertical-pitch", out, preset, config, over, paths)
-    _print_machine(res, paths)
+run_traction_swing = _machine_run(
+    "traction-swing", "13-DOF traction-swing model of the MG500/1130WD (paper 000).")
+run_vertical_pitch = _machine_run(
+    "vertical-pitch", "13-DOF vertical-pitch model of the MG500/1130WD (paper 001).")
 
 
 modes_app = typer.Typer(help="Natural frequencies and mode shapes of a linearised model.",
@@ -297,18 +290,24 @@ modes_app = typer.Typer(help="Natural frequencies and mode shapes of a linearise
 app.add_typer(modes_app, name="modes")
 
 
-@modes_app.command("traction-swing")
-@handles_errors
-def modes_traction_swing(out: _OptOut = None, preset: _Preset = None, config: _Config = None):
-    """Modes of the traction-swing model, wheels at their static tangent stiffness."""
-    _modes_machine("traction-swing", out, preset, config)
+def _machine_modes(model: str, doc: str):
+    """The `shearer modes MODEL` command of a machine model."""
+
+    def command(out: _OptOut = None, preset: _Preset = None, config: _Config = None):
+        _modes_machine(model, out, preset, config)
+
+    command.__doc__ = doc
+    command.__name__ = f"modes_{model.replace('-', '_')}"
+    modes_app.command(model)(handles_errors(command))
+    return command
 
 
-@modes_app.command("vertical-pitch")
-@handles_errors
-def modes_vertical_pitch(out: _OptOut = None, preset: _Preset = None, config: _Config = None):
-    """Modes of the vertical-pitch model, pins at the tangent of the mean drum load."""
-    _modes_machine("vertical-pitch", out, preset, config)
+modes_traction_swing = _machine_modes(
+    "traction-swing", "Modes of the traction-swing model, wheels at their static tangent "
+    "stiffness.")
+modes_vertical_pitch = _machine_modes(
+    "vertical-pitch", "Modes of the vertical-pitch model, pins at the tangent of the mean "
+    "drum load.")
 
 
 sweep_app = typer.Typer(help="Parameter sweeps of a model.", no_args_is_help=True)
@@ -538,8 +537,7 @@ def demo(out: Annotated[Path, typer.Option("--out", help="output folder")] = Pat
     cutting-arm study of paper 002; ends with OUT/report.html of both runs."""
     import importlib
 
-    from .config.loader import load_config
-    from .models.cutting_arm import CuttingArmConfig
+    from .models.cutting_arm import run as cutting_arm
     from .models.cutting_arm.output import write_outputs
     from .models.cutting_arm.study import run_groups
 
@@ -551,8 +549,8 @@ def demo(out: Annotated[Path, typer.Option("--out", help="output folder")] = Pat
     for label, p in ts_paths.items():
         out_console.print(f"  {label:<13} {p}")
 
-    loaded = load_config(CuttingArmConfig, preset="yang2018-cutting-arm")
-    result = run_groups(loaded, sorted(int(g) for g in loaded.settings.groups))
+    loaded = cutting_arm.load("yang2018-cutting-arm")
+    result = run_groups(loaded, cutting_arm.groups(loaded))
     paths = write_outputs(result, out / "cutting_arm")
     out_console.print("[bold]cutting arm, yang2018-cutting-arm, four groups[/bold]")
     _print_summary(result.summary, paths)

@@ -9,6 +9,7 @@ import json
 import os
 import platform
 import tempfile
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -16,6 +17,15 @@ import pandas as pd
 import xarray as xr
 
 from . import __version__
+
+
+@dataclass(frozen=True)
+class RunResult:
+    """What a model's run returns: the time histories with units and provenance
+    (``dataset``) and one row of statistics per DOF or group (``summary``)."""
+
+    dataset: xr.Dataset
+    summary: pd.DataFrame
 
 
 def provenance_attrs(loaded, extra: dict | None = None) -> dict:

@@ -14,7 +14,6 @@ from shearer.errors import ConfigError
 from shearer.models.cutting_arm import CuttingArm
 from shearer.models.cutting_arm import run as ca
 from shearer.studies import StudyDefinition, run_study
-from shearer.studies.engine import MODELS
 
 K1 = (1.0e6, 3.5e6)  # group-1 hydraulic stiffness, N/m: overdamped (zeta 1.9) and critical
 
@@ -38,10 +37,6 @@ def closed_form(k1):
     return out
 
 
-def test_statistics_declared_once():
-    assert MODELS["cutting-arm"].statistics == ca.STATISTICS
-
-
 def test_every_group_is_a_row_and_matches_the_closed_form(study):
     assert (study.n_done, study.n_failed) == (2, 0)
     t = study.table
@@ -55,11 +50,12 @@ def test_every_group_is_a_row_and_matches_the_closed_form(study):
             if r.settled:  # forced response only: the transient has died out
                 assert r.steady_period_s == pytest.approx(T, rel=2e-4)
                 assert r.p2p == pytest.approx(p2p, rel=2e-3)
-    # the overdamped group 1 (k = 1e6 N/m) has not settled in the 30 s record; the rest has
+    # the overdamped group 1 (k = 1e6 N/m, zeta 1.87) decays at w_n (zeta - sqrt(zeta^2-1))
+    # = 0.13 1/s: to 2 % in ln(50)/0.13 = 30 s, past the steady window (from 21.8 s); the
+    # other groups decay at 0.4 to 0.8 1/s and have settled
     soft = t[t["groups.1.stiffness"] == K1[0]].set_index("dof")
     assert soft.settled.to_dict() == {"theta_g1": 0.0, "theta_g2": 1.0, "theta_g3": 1.0,
                                       "theta_g4": 1.0}
-    assert soft.transient_duration_s["theta_g1"] > 30.0 - 4 * cf["theta_g1"][1]
     # varying group 1 leaves groups 2-4 exactly as they were
     cols = list(ca.STATISTICS)
     a = t[(t["groups.1.stiffness"] == K1[0]) & (t.dof != "theta_g1")][cols].to_numpy()

@@ -50,9 +50,14 @@ def test_grid_and_ids_stable():
     # the id depends on the overrides only (not the order of the keys)
     r = d.runs()[0]
     assert run_id("traction-swing", "mg500-1130wd", dict(reversed(r.overrides.items()))) == r.run_id
-    # pinned: a change of the hashing would orphan existing stores
-    assert run_id("traction-swing", "mg500-1130wd", {"stochastic.seed": 1}) == run_id(
-        "traction-swing", "mg500-1130wd", {"stochastic.seed": 1})
+    # pinned to the documented recipe (docs/studies.md, "Run ids"): a change of the hashing
+    # would orphan existing stores
+    import hashlib
+
+    canonical = '{"model":"traction-swing","overrides":{"stochastic.seed":1},' \
+                '"preset":"mg500-1130wd"}'
+    assert run_id("traction-swing", "mg500-1130wd", {"stochastic.seed": 1}) == \
+        hashlib.sha256(canonical.encode()).hexdigest()[:16]
     other = StudyDefinition.from_specs(["speed=2:3:0.5", "hardness=2,4"],
                                        base={"simulation.duration": 2.0})
     assert not set(ids) & {r.run_id for r in other.runs()}

@@ -66,6 +66,17 @@ def _homogeneous(t, x0, v0, a, wn):
     return x, dx
 
 
+def _particular(m, c, k, F0, w, P0, psi):
+    """(a = c/2m, w_n, steady amplitude B, phase lag phi, and the steady solution's
+    x_p(0), x_p'(0)) of ``m x'' + c x' + k x = P0 + F0 sin(w t + psi)``."""
+    a = c / (2.0 * m)
+    wn = np.sqrt(k / m)
+    den = np.hypot(k - m * w * w, c * w)
+    B = F0 / den if F0 != 0.0 else 0.0
+    phi = np.arctan2(c * w, k - m * w * w)
+    return a, wn, B, phi, P0 / k + B * np.sin(psi - phi), B * w * np.cos(psi - phi)
+
+
 def sdof_response(t, m, c, k, x0=0.0, v0=0.0, F0=0.0, w=0.0, P0=0.0, psi=0.0) -> SDOFParts:
     """Closed-form response of ``m x'' + c x' + k x = P0 + F0 sin(w t + psi)`` (002 Eq. 16;
     the paper has psi = 0).
@@ -81,14 +92,8 @@ def sdof_response(t, m, c, k, x0=0.0, v0=0.0, F0=0.0, w=0.0, P0=0.0, psi=0.0) ->
     if m <= 0 or k <= 0 or c < 0:
         raise ValueError("need m > 0, k > 0, c >= 0")
     t = np.asarray(t, dtype=float)
-    a = c / (2.0 * m)
-    wn = np.sqrt(k / m)
-    den = np.hypot(k - m * w * w, c * w)
-    B = F0 / den if F0 != 0.0 else 0.0
-    phi = np.arctan2(c * w, k - m * w * w)
+    a, wn, B, phi, xp0, vp0 = _particular(m, c, k, F0, w, P0, psi)
     forced = P0 / k + B * np.sin(w * t + psi - phi)
-    xp0 = P0 / k + B * np.sin(psi - phi)
-    vp0 = B * w * np.cos(psi - phi)
     damped_free, _ = _homogeneous(t, x0, v0, a, wn)
     free, _ = _homogeneous(t, -xp0, -vp0, a, wn)
     return SDOFParts(t=t, forced=forced, damped_free=damped_free, free=free)
@@ -97,13 +102,7 @@ def sdof_response(t, m, c, k, x0=0.0, v0=0.0, F0=0.0, w=0.0, P0=0.0, psi=0.0) ->
 def sdof_velocity_acceleration(t, m, c, k, x0=0.0, v0=0.0, F0=0.0, w=0.0, P0=0.0, psi=0.0):
     """Velocity and acceleration of :func:`sdof_response` (closed form)."""
     t = np.asarray(t, dtype=float)
-    a = c / (2.0 * m)
-    wn = np.sqrt(k / m)
-    den = np.hypot(k - m * w * w, c * w)
-    B = F0 / den if F0 != 0.0 else 0.0
-    phi = np.arctan2(c * w, k - m * w * w)
-    xp0 = P0 / k + B * np.sin(psi - phi)
-    vp0 = B * w * np.cos(psi - phi)
+    a, wn, B, phi, xp0, vp0 = _particular(m, c, k, F0, w, P0, psi)
     x1, v1 = _homogeneous(t, x0 - xp0, v0 - vp0, a, wn)
     x = P0 / k + B * np.sin(w * t + psi - phi) + x1
     v = B * w * np.cos(w * t + psi - phi) + v1

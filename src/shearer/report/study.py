@@ -11,7 +11,7 @@ import numpy as np
 import pandas as pd
 
 from ..errors import ConfigError
-from .page import Page, esc, frame_table, numbers, table
+from .page import Page, esc, fmt, frame_table, numbers, table
 from .run import config_section, png_section
 
 _NOT_STATS = {"run_index", "run_id", "status", "error", "dof", "unit", "seed"}
@@ -110,10 +110,6 @@ def study_sections(page: Page, folder: Path, title: str, root: Path | None = Non
     png_section(page, folder, Path(root or folder))
 
 
-def _fmt(x) -> str:
-    return f"{x:.5g}" if isinstance(x, float) else str(x)
-
-
 def _seed_section(page: Page, done: pd.DataFrame, stats: list[str]) -> None:
     """The spread over the load seeds: the table of summary_seeds.csv and, per
     statistic, every realisation of every DOF with the mean and one standard deviation
@@ -126,14 +122,14 @@ def _seed_section(page: Page, done: pd.DataFrame, stats: list[str]) -> None:
     page.text(f"{n} realisations of the stochastic pick resistances per design point; "
               "n counts the finished ones with a finite value, std is the sample standard "
               "deviation (ddof 1), sem = std / sqrt(n). Also in summary_seeds.csv.")
-    shown = spread.map(_fmt) if hasattr(spread, "map") else spread.applymap(_fmt)
-    page.raw('<div class="scroll">' + frame_table(shown) + "</div>")
+    page.raw('<div class="scroll">' + frame_table(spread) + "</div>")
     params = [c for c in spread.columns[:list(spread.columns).index("dof")]]
     first = done
     for p in params:  # one design point for the figures
         v = done[p].dropna()
         first = first[first[p] == v.iloc[0]] if not v.empty else first
-    where = ", ".join(f"{p} = {_fmt(first[p].iloc[0])}" for p in params if first[p].notna().any())
+    where = ", ".join(f"{p} = {fmt(first[p].iloc[0])}" for p in params
+                      if first[p].notna().any())
     signed = []
     for s in stats:
         v = first[s].to_numpy(float)

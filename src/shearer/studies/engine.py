@@ -27,6 +27,7 @@ interruption between (or during) these writes leaves the run pending, never a ha
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import datetime as _dt
 import importlib
 import json
@@ -60,7 +61,7 @@ CONNECT_TIMEOUT = "30s"  # to reach an existing scheduler (--scheduler)
 class ModelSpec:
     module: str  # has load(preset, path, overrides) and run(loaded) -> .dataset, .summary
     dofs_from: str  # "module:NAMES,UNITS" (constants) or "module:function" (of the config)
-    statistics: tuple[str, ...]
+    statistics: tuple[str, ...]  # () : the module's STATISTICS
 
     def functions(self):
         mod = importlib.import_module(self.module)
@@ -83,10 +84,8 @@ _STATS = ("mean", "mean_abs", "rms", "p2p", "avg_vibration", "dominant_hz", "acc
           "acc_rms")
 
 MODELS: dict[str, ModelSpec] = {
-    "cutting-arm": ModelSpec(
-        "shearer.models.cutting_arm.run", "shearer.models.cutting_arm.run:study_dofs",
-        ("mean", "mean_abs", "rms", "p2p", "dominant_hz", "acc_rms", "steady_period_s",
-         "transient_duration_s", "natural_hz", "damping_ratio", "settled")),
+    "cutting-arm": ModelSpec(  # statistics: the module's STATISTICS
+        "shearer.models.cutting_arm.run", "shearer.models.cutting_arm.run:study_dofs", ()),
     "traction-swing": ModelSpec(
         "shearer.models.traction_swing.run",
         "shearer.models.traction_swing.matrices:DOF_NAMES,DOF_UNITS", _STATS),
@@ -103,7 +102,11 @@ def _model(name: str) -> ModelSpec:
     user plugs in a model of their own, and how the engine's fault handling is tested
     with :mod:`shearer.studies._faults`)."""
     if name in MODELS:
-        return MODELS[name]
+        spec = MODELS[name]
+        if not spec.statistics:
+            stats = tuple(importlib.import_module(spec.module).STATISTICS)
+            spec = dataclasses.replace(spec, statistics=stats)
+        return spec
     if name.startswith("python:"):
         mod = name[len("python:"):]
         try:
@@ -419,38 +422,17 @@ class _Progress:
             self.bar.stop()
 
 
-def _has_setting(settings, key: str) -> bool:
-    """Whether the dotted ``key`` names a setting of the validated ``settings`` (sections
-    are pydantic models, keyed tables such as the cutting arm's ``groups`` dicts)."""
-    from pydantic import BaseModel
-
-    node = settings
-    for part in key.split("."):
-        if isinstance(node, dict):
-            if part not in node:
-                return False
-            node = node[part]
-        elif isinstance(node, BaseModel):
-            if part not in type(node).model_fields:
-                return False
-            node = getattr(node, part)
-            if node is None:  # an optional section left out: cannot look further
-                return True
-        else:
-            return False
-    return True
-
-
 def _check_keys(definition: StudyDefinition, loaded) -> None:
     """Every key the runs override must be a setting of the model's configuration; the
-    values themselves are checked per run (an invalid value fails that run only)."""
-    settings = getattr(loaded, "settings", None)
-    if settings is None:  # a python: model without a pydantic configuration
+    values themselves are checked per run (an invalid value fails that run only). The
+    settings are the leaves of the loaded configuration (``LoadedConfig.params``)."""
+    params = getattr(loaded, "params", None)
+    if params is None:  # a python: model without a configuration of the toolkit
         return
     names = {v.key: v.name for v in definition.variables}
     keys = dict.fromkeys(k for r in definition.runs() for k in r.overrides)
     for key in keys:
-        if not _has_setting(settings, key):
+        if key not in params:
             what = (f"variable {names[key]!r} sets {key!r}, which"
                     if key in names and names[key] != key else f"{key!r}")
             raise ConfigError(f"{what} is not a setting of the {definition.model} "

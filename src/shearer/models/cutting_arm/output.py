@@ -4,11 +4,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ...results import write_csv, write_dataset
-from .study import CuttingArmResult
+from ...results import RunResult, write_csv, write_dataset
 
 
-def write_outputs(result: CuttingArmResult, out: Path) -> dict[str, Path]:
+def write_outputs(result: RunResult, out: Path) -> dict[str, Path]:
     from ...plots.cutting_arm import plot_closed_form_split, plot_groups, plot_spectrum
 
     out = Path(out)

@@ -21,12 +21,12 @@ about an unsettled record (as ``shearer run cutting-arm`` does); ``settled`` say
 from __future__ import annotations
 
 import warnings
-from dataclasses import dataclass
 
 import pandas as pd
 import xarray as xr
 
 from ...config.loader import LoadedConfig, load_config
+from ...results import RunResult
 from .config import CuttingArmConfig
 from .study import run_groups
 
@@ -51,16 +51,9 @@ def study_dofs(loaded: LoadedConfig) -> tuple[list[str], list[str]]:
     return names, ["rad"] * len(names)
 
 
-@dataclass(frozen=True)
-class CuttingArmStudyRun:
-    """``dataset``: displacement/velocity/acceleration (time, dof) -- theta, theta',
-    theta'' of each group; ``summary``: one row per group with ``STATISTICS``."""
-
-    dataset: xr.Dataset
-    summary: pd.DataFrame
-
-
-def run(loaded: LoadedConfig) -> CuttingArmStudyRun:
+def run(loaded: LoadedConfig) -> RunResult:
+    """All groups; ``dataset``: displacement/velocity/acceleration (time, dof) -- theta,
+    theta', theta'' of each group; ``summary``: one row per group with ``STATISTICS``."""
     gs = groups(loaded)
     with warnings.catch_warnings():  # an unsettled record is the `settled` statistic
         warnings.filterwarnings("ignore", message="transient ends at", category=RuntimeWarning)
@@ -76,7 +69,7 @@ def run(loaded: LoadedConfig) -> CuttingArmStudyRun:
         theta = s[(s.group == g) & (s.quantity == "theta")].iloc[0]
         acc = s[(s.group == g) & (s.quantity == "theta_acc")].iloc[0]
         rows.append({"dof": name, "unit": unit,
-                     **{k: float(theta[k]) for k in STATISTICS[:-1] if k != "acc_rms"},
+                     **{k: float(theta[k]) for k in STATISTICS if k in theta.index},
                      "acc_rms": float(acc["rms"]),
                      "settled": float(theta["transient_duration_s"] <= steady_from)})
     sel = {"group": gs}
@@ -84,7 +77,6 @@ def run(loaded: LoadedConfig) -> CuttingArmStudyRun:
         {"displacement": (("time", "dof"), ds["theta"].sel(sel).to_numpy().T),
          "velocity": (("time", "dof"), ds["theta_rate"].sel(sel).to_numpy().T),
          "acceleration": (("time", "dof"), ds["theta_acc"].sel(sel).to_numpy().T)},
-        coords={"time": ds["time"].to_numpy(), "dof": names, "unit": ("dof", units)},
-        attrs=dict(ds.attrs))
-    return CuttingArmStudyRun(dataset=data, summary=pd.DataFrame(rows))
-
+        coords={"time": t, "dof": names, "unit": ("dof", units)}, attrs=dict(ds.attrs))
+    return RunResult(dataset=data, summary=pd.DataFrame(rows, columns=["dof", "unit",
+                                                                      *STATISTICS]))

@@ -10,15 +10,13 @@ with the excitation period (:func:`shearer.analysis.transient_duration`).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 import pandas as pd
 import xarray as xr
 
 from ...analysis import steady_period, steady_window, summary_stats, transient_duration
 from ...config.loader import LoadedConfig
-from ...results import provenance_attrs
+from ...results import RunResult, provenance_attrs
 from .model import CuttingArm
 
 QUANTITIES = {
@@ -26,14 +24,6 @@ QUANTITIES = {
     "theta_rate": ("rad/s", "swing angular velocity"),
     "theta_acc": ("rad/s^2", "swing angular acceleration"),
 }
-
-
-@dataclass(frozen=True)
-class CuttingArmResult:
-    """Time histories (``dataset``, dims group x time) and the ``summary`` table."""
-
-    dataset: xr.Dataset
-    summary: pd.DataFrame
 
 
 def _group_run(arm: CuttingArm):
@@ -84,7 +74,7 @@ _VAR_ATTRS = {
 }
 
 
-def run_groups(loaded: LoadedConfig, groups: list[int]) -> CuttingArmResult:
+def run_groups(loaded: LoadedConfig, groups: list[int]) -> RunResult:
     """Simulate each group; one Dataset with a ``group`` dimension."""
     all_rows = []
     per_group = []
@@ -113,4 +103,4 @@ def run_groups(loaded: LoadedConfig, groups: list[int]) -> CuttingArmResult:
         "transient_criterion": f"stays within {sim.transient_tolerance:g} of the steady "
                                "half-amplitude (docs/models/cutting_arm.md)",
     }))
-    return CuttingArmResult(dataset=ds, summary=pd.DataFrame(all_rows))
+    return RunResult(dataset=ds, summary=pd.DataFrame(all_rows))

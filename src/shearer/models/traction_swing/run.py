@@ -2,14 +2,12 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 import pandas as pd
 import xarray as xr
 
 from ...config.loader import LoadedConfig, load_config
-from ...results import provenance_attrs
+from ...results import RunResult, provenance_attrs
 from ..common import modes_table as common_modes
 from ..common import steady_summary
 from .calibration import STATIC_WHEEL_LOAD
@@ -24,13 +22,7 @@ def load(preset=None, path=None, overrides=None) -> LoadedConfig:
                        known_sections=MACHINE_SECTIONS)
 
 
-@dataclass(frozen=True)
-class TractionSwingResult:
-    dataset: xr.Dataset
-    summary: pd.DataFrame
-
-
-def run(loaded: LoadedConfig) -> TractionSwingResult:
+def run(loaded: LoadedConfig) -> RunResult:
     cfg = loaded.settings
     model = TractionSwing(cfg)
     sol, _ = model.simulate()
@@ -60,7 +52,7 @@ def run(loaded: LoadedConfig) -> TractionSwingResult:
                                               "dt_s": cfg.simulation.dt,
                                               "steady_start_s": cfg.simulation.steady_start}))
     summary = steady_summary(sol, DOF_NAMES, DOF_UNITS, cfg.simulation.steady_start)
-    return TractionSwingResult(ds, summary)
+    return RunResult(ds, summary)
 
 
 def modes_table(loaded: LoadedConfig) -> pd.DataFrame:

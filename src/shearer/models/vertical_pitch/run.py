@@ -2,14 +2,12 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 import pandas as pd
 import xarray as xr
 
 from ...config.loader import LoadedConfig, load_config
-from ...results import provenance_attrs
+from ...results import RunResult, provenance_attrs
 from ..common import modes_table as common_modes
 from ..common import steady_summary
 from .config import VerticalPitchConfig
@@ -35,13 +33,7 @@ def pin_forces(model: VerticalPitch, q: np.ndarray) -> np.ndarray:
     return out
 
 
-@dataclass(frozen=True)
-class VerticalPitchResult:
-    dataset: xr.Dataset
-    summary: pd.DataFrame
-
-
-def run(loaded: LoadedConfig) -> VerticalPitchResult:
+def run(loaded: LoadedConfig) -> RunResult:
     cfg = loaded.settings
     model = VerticalPitch(cfg)
     sol, _ = model.simulate()
@@ -58,7 +50,7 @@ def run(loaded: LoadedConfig) -> VerticalPitchResult:
                                  "(001 Eq. 9-14)")
     ds["time"].attrs.update(units="s")
     ds.attrs.update(provenance_attrs(loaded, {"paper": "001_f12735600ecbeec0.txt"}))
-    return VerticalPitchResult(
+    return RunResult(
         ds, steady_summary(sol, DOF_NAMES, DOF_UNITS, cfg.simulation.steady_start))
 
 

@@ -17,6 +17,11 @@ modal part ``Phi q''`` (the correction's ``R f''`` is left out: quasi-static).
 
 Stress and deformation maxima (004 Fig. 12-13) are searched at the ``n_instants`` steps of
 largest strain energy ``(sum w_i^2 q_i^2 + f^T B^T R f) / 2`` (exact: ``Phi^T K R = 0``).
+
+Hot spots (``hot_spots``, :mod:`shearer.fe.hot_spots`): the points of highest von Mises
+stress in the envelope over those instants (spread apart) and user points or groups get
+their whole stress history, ``S_q q(t) + S_f f(t)`` with the stress per mode and per load
+at the spots precomputed once, and the signed histories a fatigue count needs.
 """
 
 from __future__ import annotations
@@ -30,6 +35,14 @@ from numpy.typing import NDArray
 from ..errors import ConfigError
 from .couplings import Reduced
 from .elasticity import StressEvaluator
+from .hot_spots import (
+    HotSpotHistory,
+    HotSpotSpec,
+    hot_spot_history,
+    modal_stress,
+    select_hot_spots,
+    stress_operator,
+)
 from .modes import Modes, factorise
 
 DIRECTIONS = ("x", "y", "z")
@@ -115,6 +128,8 @@ class TransientResult:
     max_deformation_time: float
     peak_displacement: NDArray[np.float64] | None = None  # full DOF vector, m
     peak_von_mises: NDArray[np.float64] | None = None  # per tetrahedron (max over points), Pa
+    hot_spots: HotSpotHistory | None = None  # stress histories at the hot spots
+    envelope: NDArray[np.float64] | None = None  # von Mises max over the instants (ne, nq)
 
     def psd(self, sensor: str, direction: str = "z", nperseg: int | None = None):
         """Welch PSD of a sensor's acceleration, (m/s^2)^2/Hz (:func:`psd_welch`)."""
@@ -157,11 +172,14 @@ def modal_transient(red: Reduced, modes: Modes, loads: Loads,
                     damping_ratio: float | NDArray = 0.02,
                     rayleigh: tuple[float, float] | None = None,
                     static: bool = True, n_instants: int = 40,
-                    factoriser: str = "auto") -> TransientResult:
+                    factoriser: str = "auto",
+                    hot_spots: HotSpotSpec | None = None) -> TransientResult:
     """Modal transient of the reduced housing under force histories at coupled holes.
 
     ``sensors``: name -> mesh vertex; ``damping_ratio`` per mode (assumed 2 % by default:
-    004 gives no housing damping) or ``rayleigh = (a, b)`` for ``C = a M + b K``.
+    004 gives no housing damping) or ``rayleigh = (a, b)`` for ``C = a M + b K``;
+    ``hot_spots``: the stress histories to follow (:class:`~shearer.fe.hot_spots.
+    HotSpotSpec`; None: none).
     """
     import xarray as xr
 
@@ -210,12 +228,14 @@ def modal_transient(red: Reduced, modes: Modes, loads: Loads,
     best = (-1.0, None, 0.0)
     bestu = (-1.0, None, 0.0)
     peak_u = peak_vm = None
+    envelope = np.zeros(stress.shape)
     nd = fe.node_dofs()
     for i in picks:
         ur = phi @ q[i] + (R @ f[i] if R is not None else 0.0)
         u = red.expand(ur)
         field = stress(u)
         vm, where = field.maximum()
+        np.maximum(envelope, field.von_mises, out=envelope)
         if vm > best[0]:
             best = (vm, where, float(loads.t[i]))
             peak_u, peak_vm = u, field.von_mises.max(axis=1)
@@ -223,5 +243,11 @@ def modal_transient(red: Reduced, modes: Modes, loads: Loads,
         j = int(np.argmax(mag))
         if mag[j] > bestu[0]:
             bestu = (float(mag[j]), fe.mesh.points[j], float(loads.t[i]))
+    history = None
+    if hot_spots is not None:
+        spots = select_hot_spots(fe.mesh, envelope, stress.points, hot_spots)
+        Sq, Sf = modal_stress(stress_operator(stress, spots), red, phi, R)
+        history = hot_spot_history(spots, Sq, q, Sf, f if R is not None else None, loads.t)
     return TransientResult(ds, best[0], np.asarray(best[1]), best[2],
-                           bestu[0], np.asarray(bestu[1]), bestu[2], peak_u, peak_vm)
+                           bestu[0], np.asarray(bestu[1]), bestu[2], peak_u, peak_vm,
+                           history, envelope)

@@ -1,7 +1,8 @@
 """The 004 end-to-end chain (004 Sections 2-4): drum loads -> complete machine (hinge-hole
 forces, 004 Eq. (1)-(14), Fig. 8) and gear train (bearing-hole forces, 004 Eq. (114),
 Fig. 10) -> FE housing transient (004 Section 4.2) -> sensor accelerations (004 Fig. 13,
-Table 4) and their PSD (004 Fig. 16).
+Table 4) and their PSD (004 Fig. 16), and the stress histories at the housing's hot spots
+(:mod:`shearer.fe.hot_spots`, for ``shearer fatigue``).
 
 Every step uses the public functions of the parts: the registry's models through the run
 pipeline (:func:`shearer.models.pipeline.run_model`), the built-in housing of
@@ -174,10 +175,12 @@ def run_chain(settings) -> ChainResult:
     ph = prepared_housing(settings.housing)
     t2 = time.perf_counter()
     hf = hole_forces(settings, runs, ph.run.housing)
+    holes = tuple(ph.run.housing.holes)
     res = modal_transient(ph.run.red, ph.modes, Loads(hf.t, hf.forces),
                           sensors=ph.run.sensor_nodes(),
                           damping_ratio=settings.housing.damping_ratio,
-                          static=settings.housing.support == "pinned")
+                          static=settings.housing.support == "pinned",
+                          hot_spots=settings.hot_spots.spec(holes))
     t3 = time.perf_counter()
     return ChainResult(runs, hf, ph, res, {"submodels_s": t1 - t0, "housing_s": t2 - t1,
                                            "transient_s": t3 - t2})

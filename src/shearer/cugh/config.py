@@ -5,7 +5,9 @@ provenance, source}``; the command line overrides them by dotted keys. Sections:
 ``[condition]`` (the working condition of 004 Table 4, passed on to the complete machine
 and the gear train), ``[simulation]`` (the common time grid of the housing transient),
 ``[housing]`` (FE mesh, modes, damping, support), ``[hinge]`` (the statics rule that splits
-the complete machine's hinge resultant onto the housing's two articulated holes).
+the complete machine's hinge resultant onto the housing's two articulated holes),
+``[hot_spots]`` (the housing points whose stress histories the run stores for fatigue,
+:mod:`shearer.fe.hot_spots`).
 """
 
 from __future__ import annotations
@@ -90,8 +92,47 @@ class Hinge(Section):
                                   "the vertical towards +x of the housing")
 
 
+class HotSpots(Section):
+    """The hot spots of the housing whose stress histories the run stores
+    (:class:`shearer.fe.hot_spots.HotSpotSpec`)."""
+
+    count: int = Field(ge=0, le=50, description="hot spots of highest von Mises stress "
+                       "(peak1 ... peakN)")
+    min_distance: Length = Field(ge=0, description="least distance between two peak hot "
+                                 "spots")
+    exclude_coupled: bool = Field(description="no peak hot spot on an element touching a "
+                                  "coupled hole (the rigid coupling's rim is an artefact)")
+    names: list[str] = Field(description="user points, one name each")
+    x: list[Length] = Field(description="user points: x in the housing frame")
+    y: list[Length] = Field(description="user points: y in the housing frame")
+    z: list[Length] = Field(description="user points: z in the housing frame")
+    groups: list[str] = Field(description="node groups of the housing mesh (or selectors "
+                              "such as 'x<0.2'): the highest point of each")
+
+    @model_validator(mode="after")
+    def _points(self):
+        if not len(self.names) == len(self.x) == len(self.y) == len(self.z):
+            raise ValueError("names, x, y and z must have one entry per point")
+        if len(set(self.names)) != len(self.names):
+            raise ValueError("names: every point needs its own name")
+        if self.count == 0 and not self.names and not self.groups:
+            raise ValueError("count: no hot spot (give count > 0, points or groups)")
+        return self
+
+    def spec(self, coupled: tuple[str, ...] = ()):
+        """The :class:`~shearer.fe.hot_spots.HotSpotSpec` (``coupled``: the hole groups
+        excluded when ``exclude_coupled``)."""
+        from ..fe.hot_spots import HotSpotSpec
+
+        points = {n: (x, y, z) for n, x, y, z in zip(self.names, self.x, self.y, self.z,
+                                                     strict=True)}
+        return HotSpotSpec(self.count, self.min_distance, points, tuple(self.groups),
+                           tuple(coupled) if self.exclude_coupled else ())
+
+
 class CughConfig(Section):
     condition: Condition
     simulation: Simulation
     housing: Housing
     hinge: Hinge
+    hot_spots: HotSpots

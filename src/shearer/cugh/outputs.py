@@ -12,7 +12,16 @@ derived outputs, each with its units.
 * ``peak_acceleration`` (sensor, direction), m/s^2: the largest |a| in the steady window
   (004 Table 4);
 * ``dominant_frequency`` (sensor, rank), Hz: the three highest PSD peaks of the vertical
-  (z) acceleration, at least 50 Hz apart (004 Section 4.3.1).
+  (z) acceleration, at least 50 Hz apart (004 Section 4.3.1);
+* hot spots of the housing (``[hot_spots]``, :mod:`shearer.fe.hot_spots`), labelled
+  ``peak1 ...`` and by the user's names: ``hot_spot_stress`` (hot_spot, time), Pa, the
+  critical-plane normal stress (what ``shearer fatigue`` counts, part kind ``stress``);
+  ``hot_spot_signed_von_mises`` (hot_spot, time), Pa; ``hot_spot_tensor`` (hot_spot,
+  component, time), Pa, the six components xx yy zz xy yz xz; ``hot_spot_location``
+  (hot_spot, direction), m; ``hot_spot_normal`` (hot_spot, direction), 1, the
+  critical plane's normal; ``hot_spot_peak_time`` (hot_spot), s, the instant of its peak
+  von Mises that fixes the normal. The histories are relative to the state at t = 0
+  (the hole forces are).
 """
 
 from __future__ import annotations
@@ -56,6 +65,37 @@ def dominant_peaks(freq: np.ndarray, psd: np.ndarray, n: int = N_DOMINANT,
     out = np.full(n, np.nan)
     out[:idx.size] = freq[idx]
     return out
+
+
+def hot_spot_outputs(hs, dirs) -> list[Output]:
+    """The hot-spot outputs (module docstring) of a
+    :class:`~shearer.fe.hot_spots.HotSpotHistory`."""
+    from ..fe.hot_spots import COMPONENTS
+
+    if hs is None:
+        return []
+    names = list(hs.spots.names)
+    spot = {"hot_spot": names}
+    return [
+        Output("hot_spot_stress", ("hot_spot", "time"), hs.normal_stress, "Pa",
+               "normal stress on the critical plane of the hot spot (normal: the direction "
+               "of its largest principal stress at its peak instant), for fatigue", spot),
+        Output("hot_spot_signed_von_mises", ("hot_spot", "time"), hs.signed_von_mises, "Pa",
+               "von Mises stress at the hot spot, signed as its dominant principal stress",
+               spot),
+        Output("hot_spot_tensor", ("hot_spot", "component", "time"),
+               np.transpose(hs.stress, (0, 2, 1)), "Pa",
+               "stress tensor at the hot spot (housing frame)",
+               {**spot, "component": list(COMPONENTS)}),
+        Output("hot_spot_location", ("hot_spot", "direction"), hs.spots.location, "m",
+               "location of the hot spot (a point of the 4-point rule of its tetrahedron), "
+               "housing frame", {**spot, "direction": dirs}),
+        Output("hot_spot_normal", ("hot_spot", "direction"), hs.normal, "1",
+               "normal of the hot spot's critical plane (unit vector, housing frame)",
+               {**spot, "direction": dirs}),
+        Output("hot_spot_peak_time", ("hot_spot",), hs.peak_time, "s",
+               "instant of the hot spot's largest von Mises stress", spot),
+    ]
 
 
 def solution(model, settings) -> CompositeSolution:
@@ -108,6 +148,7 @@ def solution(model, settings) -> CompositeSolution:
                "50 Hz apart (004 Section 4.3.1)",
                {"sensor": sensors, "rank": list(range(1, N_DOMINANT + 1))}),
     ]
+    outputs += hot_spot_outputs(res.transient.hot_spots, dirs)
     h = settings.housing
     red = res.housing.run.red
     attrs = {"housing_dofs": int(red.n_dofs), "factoriser": res.housing.modes.factoriser,

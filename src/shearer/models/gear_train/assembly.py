@@ -27,10 +27,10 @@ import scipy.linalg as sl
 
 from ...errors import ConfigError
 from ..base import Dof
-from ..elements import ForcePoint, assemble, gap_table, load_matrix
+from ..elements import ForcePoint, SpringDamper, assemble, gap_table, load_matrix
 from .bearings import support, torsional_support
 from .bodies import BodyParams, body_elements, dofs
-from .kernel import mesh_force, mesh_nonlinear, pack_meshes
+from .kernel import mesh_explicit, mesh_force, mesh_nonlinear, pack_meshes, stage_cache
 from .phasing import chain_phases, planetary_phases
 from .planetary import StageParams, inertias, mesh_vectors, stage_dofs, structure_elements
 from .shafts import shaft
@@ -107,19 +107,39 @@ class GearSystem:
         """The compiled :class:`~shearer.solvers.SecondOrderSystem` with the loads ``L``
         (n_load x nt) sampled every ``dt`` s; ``q0`` the static state about which the
         mesh variation is split (:mod:`.kernel`; default 0); ``tangents`` False for an
-        explicit integrator (:func:`.kernel.pack_meshes`)."""
+        explicit integrator (:func:`.kernel.pack_meshes`).
+
+        The explicit system (``tangents`` False) keeps the meshes out of K and C (the
+        matrices of :meth:`structure_matrices`) and evaluates the whole mesh law in
+        :func:`.kernel.mesh_explicit`, with the generic load table as its force: the
+        same equations (to 1e-13 of each DOF's range), 6 coefficients per mesh instead
+        of its 36 entries in K and C, and the harmonics once per stage instead of in the
+        force and the nonlinear function (benchmarks/gear_train.py)."""
         from ...solvers import SecondOrderSystem
-        from ...solvers.forcing import table_block
+        from ...solvers.forcing import table_block, table_force
         from ...solvers.params import pack_params
 
-        M, C, K = self.matrices()
         table = gap_table(self.elements, self.names, law="mesh")
         d0 = None if q0 is None else table.dense(len(self.dofs)) @ q0
         nl, csr = pack_meshes(self.meshes, table, d0, tangents)
         p = pack_params(force=table_block(self.load_matrix(), L, dt), nonlinear=nl,
-                        model0=csr)
+                        model0=csr,
+                        model1=None if tangents else stage_cache(len(self.meshes)))
+        if not tangents:
+            M, C, K = self.structure_matrices()
+            return SecondOrderSystem(M=M, C=C, K=K, nonlinear=mesh_explicit,
+                                     force=table_force, params=p, dof_names=self.names)
+        M, C, K = self.matrices()
         return SecondOrderSystem(M=M, C=C, K=K, nonlinear=mesh_nonlinear, force=mesh_force,
                                  params=p, dof_names=self.names)
+
+    def structure_matrices(self):
+        """(M, C, K) without the meshes' mean springs and dampers: bodies, bearings,
+        shafts (assembled from the element list less the meshes' SpringDampers)."""
+        names = {m.name for m in self.meshes}
+        rest = [el for el in self.elements
+                if not (isinstance(el, SpringDamper) and el.name in names)]
+        return assemble(rest, self.names)
 
     def highest_frequency(self) -> float:
         """Highest harmonic frequency of the meshes' series (Hz)."""

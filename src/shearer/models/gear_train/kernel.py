@@ -223,6 +223,109 @@ def mesh_force(t, p, F):  # pragma: no cover - compiled
             F[int(p[oi + r])] -= p[ov + r] * g
 
 
+def stage_cache(n_mesh: int) -> np.ndarray:
+    """MODEL1 block of :func:`mesh_explicit`: ``[t, (k(t), e, e') per mesh]``, t NaN (no
+    stage time cached yet)."""
+    out = np.zeros(1 + 3 * n_mesh)
+    out[0] = np.nan
+    return out
+
+
+@njit(cache=True, **NO_REFCOUNT)
+def _mesh_state(p, b, H, cw, sw):  # pragma: no cover - compiled
+    """``(k(t), e, e')`` of the mesh row at ``b`` from the cosine and sine of its ``w t``
+    (004 Eq. (106)-(107), (112); angle addition for the phase and the harmonics)."""
+    w = p[b + MESH.w]
+    cg = p[b + MESH.cg]
+    sg = p[b + MESH.sg]
+    c1 = cw * cg + sw * sg  # cos(w t - 2 pi gamma)
+    n1 = sw * cg - cw * sg
+    cl = c1
+    sl = n1
+    rel = 0.0
+    e = p[b + MESH.te0]
+    ed = 0.0
+    ha = b + MESH_WIDTH
+    for l in range(H):
+        kl = p[ha + 2 * H + l]
+        pl = p[ha + 3 * H + l]
+        rel += p[ha + l] * cl + p[ha + H + l] * sl
+        e += kl * cl + pl * sl
+        ed += (l + 1) * w * (pl * cl - kl * sl)
+        cn = cl * c1 - sl * n1
+        sl = sl * c1 + cl * n1
+        cl = cn
+    return p[b + MESH.k] * (1.0 + rel), e, ed
+
+
+@njit(NONLINEAR_SIG, cache=True, **NO_REFCOUNT)
+def mesh_explicit(t, q, v, p, f, Kt, Ct):  # pragma: no cover - compiled
+    """The whole mesh law of every mesh, ``f += [k(t) (a . q - e) + c (a . q' - e')] a``
+    (004 Eq. (36)-(38), (106)-(112); with contact loss the force of
+    :func:`.contact.contact_correction` added), for the explicit system of
+    :meth:`.assembly.GearSystem.system`, whose K and C hold no mesh: 6 coefficients per
+    mesh instead of the 36 entries of its mean spring and damper in K and C. Reads the
+    blocks of :func:`pack_meshes` (``delta_0`` unused); tangents never written.
+
+    ``k(t), e, e'`` depend on t only: they are kept in the MODEL1 block
+    (:func:`stage_cache`) with their t and reused while t is the same (RK4's second and
+    third stages share the midpoint), so the trigonometry and the harmonics run once per
+    stage time (without the block every call evaluates them). The cache lives in the
+    system's parameter vector: one system is not to be integrated from two threads at
+    once."""
+    o = block_offset(p, Slot.NONLINEAR)
+    if o < 0:
+        return 0
+    nm = int(p[o])
+    H = int(p[o + 1])
+    width = MESH_WIDTH + 4 * H
+    oc = block_offset(p, Slot.MODEL0)
+    nnz = int(p[oc])
+    oi = oc + 1
+    ov = oc + 1 + nnz
+    os_ = block_offset(p, Slot.MODEL1)
+    cache = os_ >= 0  # without the block: no cache, every call evaluates
+    fresh = not cache or p[os_] != t
+    w_prev = -1.0
+    cw = 1.0
+    sw = 0.0
+    for m in range(nm):
+        b = o + HEAD + m * width
+        sm = os_ + 1 + 3 * m
+        if fresh:
+            w = p[b + MESH.w]
+            if w != w_prev:
+                cw = math.cos(w * t)
+                sw = math.sin(w * t)
+                w_prev = w
+            k, e, ed = _mesh_state(p, b, H, cw, sw)
+            if cache:
+                p[sm] = k
+                p[sm + 1] = e
+                p[sm + 2] = ed
+        else:
+            k = p[sm]
+            e = p[sm + 1]
+            ed = p[sm + 2]
+        c = p[b + MESH.c]
+        s0 = int(p[b + MESH.ptr0])
+        s1 = int(p[b + MESH.ptr1])
+        d = -e
+        dd = -ed
+        for r in range(s0, s1):
+            j = int(p[oi + r])
+            d += p[ov + r] * q[j]
+            dd += p[ov + r] * v[j]
+        g = k * d + c * dd
+        if p[b + MESH.cl] != 0.0:
+            g += contact_correction(k, c, d, dd, p[b + MESH.bl])[0]
+        for r in range(s0, s1):
+            f[int(p[oi + r])] += p[ov + r] * g
+    if cache:
+        p[os_] = t
+    return 1 if nm > 0 else 0
+
+
 def mesh_force_history(meshes, A: np.ndarray, t, q, v) -> np.ndarray:
     """Total mesh forces (n_mesh, nt), N: ``k(t) (A q - e) + c (A v - e')`` (004 Eq.
     (36)-(38)); ``A`` (n_mesh x n) the dense coefficient matrix."""

@@ -89,6 +89,7 @@ from dataclasses import dataclass
 from numba import njit
 
 from ..errors import ConfigError
+from .roots import brentq  # SciPy's brentq without importing scipy.optimize
 
 PREFACTOR = (3.0 / (4.0 * math.pi)) ** (1.0 / 3.0)
 """(3/(4 pi))^(1/3) of 000 Eq. (4)."""
@@ -152,7 +153,6 @@ def spreading_factor(D: float) -> float:
     def f(psi):
         return (psi ** ((2.0 - D) / 2.0) - (1.0 + psi ** (-D / 2.0)) ** (-r)) / r - 1.0
 
-    from scipy.optimize import brentq  # where used: 0.36 s of import
     return brentq(f, 1.0 + 1e-12, 10.0, xtol=1e-14, rtol=1e-14)
 
 
@@ -196,7 +196,6 @@ def contact_areas(P_n: float, D: float, G: float, E_pz: float, hardness: float,
         return math.log(_load_of_largest_spot(math.exp(log_a), a_c, D, G, E_pz, hardness,
                                               psi) / P_n)
 
-    from scipy.optimize import brentq  # where used: 0.36 s of import
     a_L = math.exp(brentq(g, math.log(1e-40), math.log(1e3), xtol=1e-13, rtol=1e-13))
     A_r = D / (2.0 - D) * psi ** ((2.0 - D) / 2.0) * a_L
     return a_L, a_c, A_r

@@ -149,6 +149,14 @@ def test_selected_hot_spots_are_spread(beam):
                                                   exclude=("root",))).hot_spots.spots
     spread = np.linalg.norm(np.ptp(close.location, axis=0))
     assert spread < d
+    # a user point off the part is refused, naming it
+    from shearer.errors import ConfigError
+    from shearer.fe.hot_spots import select_hot_spots
+
+    with pytest.raises(ConfigError, match="not on the part") as err:
+        select_hot_spots(fe.mesh, res.envelope, StressEvaluator(fe).points,
+                         HotSpotSpec(count=0, points={"far": (2.0, 0.0, 0.0)}))
+    assert err.value.key == "hot_spots.points.far"
 
 
 def test_bad_hot_spot_input_is_named():

@@ -19,7 +19,8 @@ tetrahedron (where the P2 strain is sampled; the point's own location is stored)
   instants the transient searched (its ``n_instants`` steps of largest strain energy),
   taken greedily in descending order and skipping any point closer than ``min_distance``
   to one already taken, so the K spots are K places, not K points of one corner;
-* user points (``points``: name -> (x, y, z), m): the rule point nearest to it;
+* user points (``points``: name -> (x, y, z), m): the rule point nearest to it (refused
+  farther than 5 % of the mesh's bounding-box diagonal: a point off the part);
 * user node groups (``groups``): the highest-envelope point of the elements that touch
   the group's nodes (a named set of the mesh or a selector such as ``x<0.1``).
 
@@ -135,11 +136,18 @@ def select_hot_spots(mesh, envelope: NDArray, locations: NDArray,
             taken.append(int(i))
         for k, i in enumerate(taken):
             add(f"peak{k + 1}", i, "peak")
+    diagonal = float(np.linalg.norm(np.ptp(mesh.points, axis=0)))
     for name, p in spec.points.items():
         p = np.asarray(p, dtype=float)
         if p.shape != (3,) or not np.all(np.isfinite(p)):
             raise ConfigError("a point is (x, y, z) in m", key=f"hot_spots.points.{name}")
-        add(name, int(np.argmin(np.linalg.norm(xyz - p, axis=1))), "point")
+        dist = np.linalg.norm(xyz - p, axis=1)
+        i = int(np.argmin(dist))
+        if dist[i] > 0.05 * diagonal:
+            raise ConfigError(f"({p[0]:g}, {p[1]:g}, {p[2]:g}) m is {dist[i]:.3g} m from the "
+                              "nearest point of the mesh's material: not on the part",
+                              key=f"hot_spots.points.{name}")
+        add(name, i, "point")
     for g in spec.groups:
         nodes = mesh.group(g)
         touch = np.flatnonzero(np.isin(mesh.tets, nodes).any(axis=1))

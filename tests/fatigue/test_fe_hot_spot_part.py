@@ -35,7 +35,7 @@ def _shearer(*args):
 @pytest.fixture(scope="module")
 def run_dir(tmp_path_factory):
     out = tmp_path_factory.mktemp("cugh") / "run"
-    r = _shearer("run", "cugh", *COARSE_CLI, "--no-plots", "--out", out)
+    r = _shearer("run", "cugh", *COARSE_CLI, "--out", out)
     assert r.exit_code == 0, r.output
     return out
 
@@ -72,6 +72,22 @@ def test_run_stores_hot_spot_histories(run_dir):
     sn = np.einsum("kct,kc->kt", s, w)
     assert np.abs(sn - ds["hot_spot_stress"].to_numpy()).max() <= 1e-9 * np.abs(sn).max()
     assert np.abs(sn).max() > 0
+
+
+def test_hot_spot_table_and_figure(run_dir):
+    """hot_spots.csv: one row per spot, its location, and over the steady window the
+    largest |von Mises| and the range of the normal stress of the stored histories."""
+    assert (run_dir / "hot_spots.png").is_file()
+    table = pd.read_csv(run_dir / "hot_spots.csv").set_index("hot_spot")
+    ds, normal, _ = _stored(run_dir)
+    _, vm, _ = _stored(run_dir, "hot_spot_signed_von_mises")
+    for h in PEAKS:
+        row = table.loc[h]
+        assert row["max_von_mises_MPa"] == pytest.approx(np.abs(vm[h]).max() / 1e6, rel=CSV)
+        assert row["normal_stress_range_MPa"] == pytest.approx(np.ptp(normal[h]) / 1e6,
+                                                               rel=CSV)
+        assert [row["x_m"], row["y_m"], row["z_m"]] == pytest.approx(
+            ds["hot_spot_location"].sel(hot_spot=h).to_numpy(), rel=CSV, abs=1e-9)
 
 
 def test_shearer_fatigue_gives_damage_per_hot_spot(run_dir, tmp_path):

@@ -1,8 +1,8 @@
 """Figures and tables of a ``shearer run cugh`` result (functions of the result, never
 inside the chain): sensor accelerations (004 Fig. 14-15 style), their PSD with 004's
 dominant frequencies, our housing modes and the mesh harmonics marked (004 Fig. 16, 18),
-the forces on the housing's holes, and the tables ``dominant_frequencies.csv`` and
-``housing_modes.csv``."""
+the forces on the housing's holes, the hot spots' stress histories, and the tables
+``dominant_frequencies.csv``, ``housing_modes.csv`` and ``hot_spots.csv``."""
 
 from __future__ import annotations
 
@@ -115,6 +115,42 @@ def hole_force_figure(ds, path: Path) -> Path:
     return save_figure(fig, path)
 
 
+def hot_spot_table(ds, steady_start: float) -> pd.DataFrame:
+    """One row per hot spot: where (m), the critical plane's normal, the instant of its
+    peak von Mises, and over the steady window the largest |von Mises| and the range of
+    the critical-plane normal stress (MPa)."""
+    sel = ds.time.values >= steady_start - 1e-12  # as shearer.fatigue.sources.steady_slice
+    rows = []
+    for h in ds.hot_spot.values:
+        loc = ds.hot_spot_location.sel(hot_spot=h).values
+        n = ds.hot_spot_normal.sel(hot_spot=h).values
+        sn = ds.hot_spot_stress.sel(hot_spot=h).values[sel]
+        vm = np.abs(ds.hot_spot_signed_von_mises.sel(hot_spot=h).values[sel])
+        rows.append({"hot_spot": str(h), "x_m": loc[0], "y_m": loc[1], "z_m": loc[2],
+                     "normal_x": n[0], "normal_y": n[1], "normal_z": n[2],
+                     "peak_time_s": float(ds.hot_spot_peak_time.sel(hot_spot=h)),
+                     "max_von_mises_MPa": float(vm.max()) / 1e6,
+                     "normal_stress_range_MPa": float(np.ptp(sn)) / 1e6})
+    return pd.DataFrame(rows)
+
+
+def hot_spot_figure(ds, path: Path, steady_start: float) -> Path:
+    fig, ax = plt.subplots(figsize=(10, 4))
+    t = ds.time.values
+    for h in ds.hot_spot.values:
+        x, y, z = ds.hot_spot_location.sel(hot_spot=h).values
+        ax.plot(t, ds.hot_spot_stress.sel(hot_spot=h).values / 1e6, lw=0.4,
+                label=f"{h} ({x:.2f}, {y:.2f}, {z:.2f}) m")
+    ax.axvline(steady_start, color="0.6", lw=0.8, ls="--")
+    ax.set_title("critical-plane normal stress at the housing's hot spots, relative to "
+                 "t = 0 (counted by shearer fatigue)", fontsize=9)
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("MPa")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=6, ncol=2)
+    return save_figure(fig, path)
+
+
 def plot_cugh(result, out: Path, steady_start: float) -> dict[str, Path]:
     from ..results import write_csv
 
@@ -127,4 +163,8 @@ def plot_cugh(result, out: Path, steady_start: float) -> dict[str, Path]:
             "housing_modes": write_csv(modes, out / "housing_modes.csv"),
             "acceleration": acceleration_figure(ds, out / "acceleration.png", steady_start),
             "psd": psd_figure(ds, out / "psd.png"),
-            "hole_forces": hole_force_figure(ds, out / "hole_forces.png")}
+            "hole_forces": hole_force_figure(ds, out / "hole_forces.png"),
+            **({"hot_spots_table": write_csv(hot_spot_table(ds, steady_start),
+                                             out / "hot_spots.csv"),
+                "hot_spots": hot_spot_figure(ds, out / "hot_spots.png", steady_start)}
+               if "hot_spot_stress" in ds else {})}

@@ -58,9 +58,11 @@ def test_cantilever_bending_stress_is_m_c_over_i(beam):
     Mises and the critical-plane normal stress (normal along x) equal it too.
 
     Tolerance 2 % of the peak: the exact Saint-Venant field has a strain bilinear in x
-    and z, a P2 tetrahedron's strain is linear, so the point stress of this mesh (two
-    elements through the height) carries an O(h^2) error of about a per cent; the
-    dynamic and start-up parts are below 2e-4."""
+    and z, a P2 tetrahedron's strain is linear, so the point stress carries an error of
+    about a per cent on this mesh (two elements through the height; measured once: 0.8,
+    1.0, 0.22 % with 1, 2, 4 elements through the height -- the rule point's place in
+    its element moves with the mesh, so no clean rate); the dynamic and start-up parts
+    are below 2e-4."""
     fe, red, modes = beam
     loads, fz = _slow_loads(modes)
     spec = HotSpotSpec(count=0, points={"root_top": (3 * H, B / 2, 0.95 * H)})

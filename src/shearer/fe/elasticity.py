@@ -106,35 +106,91 @@ def _assemble_blocks(m, scalar, material: Material, order: int):
     scalar gradient forms cost far less than the 3 x 3-tensor vector form (and its
     30 x 30 local pairs for P2); ``tests/fe`` checks the identity with scikit-fem's
     ``linear_elasticity`` to round-off. Quadrature exact for straight-sided tetrahedra:
-    order 2 (p - 1) for K, 2 p for M."""
+    order 2 (p - 1) for K, 2 p for M.
+
+    The element contributions of every form share one list of (row, column) pairs, so
+    the scalar sparsity pattern and each pair's place in it are found once (one sort);
+    each form is then summed into the pattern (``bincount``) and the nine blocks are
+    written straight into the CSR arrays of the vector matrix (no sparse additions, no
+    Kronecker products; 332k DOFs: 23 s -> see docs/fe.md). K and M come out as CSR
+    with int32 indices, sorted, symmetric (so also their own CSC)."""
     from skfem import Basis, BilinearForm
     from skfem.models.elasticity import lame_parameters
 
     lam, mu = lame_parameters(material.modulus, material.poisson)
     kb = Basis(m, scalar, intorder=max(2 * (order - 1), 1))
+    ns = kb.N
+    pattern = None
     G = {}
     for a in range(3):
         for b in range(a, 3):
-            form = BilinearForm(lambda u, v, w, a=a, b=b: v.grad[a] * u.grad[b])
-            G[a, b] = form.assemble(kb).tocsr()
+            coo = BilinearForm(lambda u, v, w, a=a, b=b: v.grad[a] * u.grad[b]).coo_data(kb)
+            if pattern is None:
+                pattern = _Pattern(coo.indices[0], coo.indices[1], ns)
+            G[a, b] = pattern.sum(coo.data)
+            del coo
     for a in range(3):
         for b in range(a):
-            G[a, b] = G[b, a].T.tocsr()
+            G[a, b] = G[b, a][pattern.transpose]
     trace = G[0, 0] + G[1, 1] + G[2, 2]
-    K = None
+    blocks = {}
     for a in range(3):
         for b in range(3):
-            block = lam * G[a, b] + mu * G[b, a]
+            blocks[a, b] = lam * G[a, b] + mu * G[b, a]
             if a == b:
-                block = block + mu * trace
-            E = sp.csr_matrix(([1.0], ([a], [b])), shape=(3, 3))
-            part = sp.kron(block, E, format="csr")
-            K = part if K is None else K + part
+                blocks[a, b] += mu * trace
+    del G, trace
+    K = pattern.vector(blocks)
+    del blocks
     mb = Basis(m, scalar, intorder=2 * order)
     rho = material.density
-    Ms = BilinearForm(lambda u, v, w: rho * u * v).assemble(mb)
-    M = sp.kron(Ms, sp.identity(3), format="csr")
-    return K.tocsr(), M.tocsr()
+    ms = pattern.sum(BilinearForm(lambda u, v, w: rho * u * v).coo_data(mb).data)
+    M = pattern.vector({(a, a): ms for a in range(3)}, diagonal_only=True)
+    return K, M
+
+
+class _Pattern:
+    """The scalar sparsity pattern of element pairs ``(rows, cols)`` over ``n`` DOFs:
+    sorted unique pairs (CSR order), each element pair's place in it, the place of each
+    entry's transpose."""
+
+    def __init__(self, rows, cols, n: int):
+        keys = rows.astype(np.int64) * n + cols
+        uniq, self.place = np.unique(keys, return_inverse=True)
+        del keys
+        self.n, self.nnz = n, uniq.size
+        self.row = (uniq // n).astype(np.int32)
+        self.col = (uniq % n).astype(np.int32)
+        self.transpose = np.searchsorted(uniq, self.col.astype(np.int64) * n + self.row)
+        self.indptr = np.searchsorted(self.row, np.arange(n + 1)).astype(np.int64)
+
+    def sum(self, data):
+        """Element contributions (ordered as the pairs) summed into the pattern."""
+        return np.bincount(self.place.ravel(), weights=data, minlength=self.nnz)
+
+    def vector(self, blocks, diagonal_only: bool = False) -> sp.csr_matrix:
+        """CSR of the vector matrix: entry (3 i + a, 3 j + b) = ``blocks[a, b]`` at the
+        pattern's (i, j) (``diagonal_only``: the blocks a = b only)."""
+        nb = 1 if diagonal_only else 3
+        length = np.diff(self.indptr)
+        start = (nb * 3 * self.indptr[:-1, None]
+                 + nb * np.arange(3)[None, :] * length[:, None])  # row 3 i + a
+        indptr = np.append(start.ravel(), nb * 3 * self.nnz)
+        local = np.arange(self.nnz) - self.indptr[self.row]
+        data = np.empty(nb * 3 * self.nnz)
+        if nb * 3 * self.nnz + 3 * self.n >= 2 ** 31:
+            raise ConfigError("the mesh is too large for 32-bit sparse indices", key="mesh")
+        indices = np.empty(nb * 3 * self.nnz, dtype=np.int32)
+        for a in range(3):
+            base = start[self.row, a] + nb * local
+            for k, b in enumerate(range(3) if nb == 3 else (a,)):
+                pos = base + k
+                data[pos] = blocks[a, b]
+                indices[pos] = 3 * self.col + b
+        shape = (3 * self.n, 3 * self.n)
+        if indptr[-1] < 2 ** 31:
+            indptr = indptr.astype(np.int32)
+        return sp.csr_matrix((data, indices, indptr), shape=shape)
 
 
 def mass_properties(fe: FeModel) -> tuple[float, NDArray[np.float64]]:

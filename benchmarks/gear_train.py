@@ -28,8 +28,8 @@ What is measured
 * scipy ``solve_ivp``: RK45 and DOP853 on an rtol ladder (1e-2, 3e-3, 1e-3, ... 1e-5;
   ``atol`` = 1e-3 rtol of each coordinate's range), the cheapest rung that meets the
   tolerance; LSODA with the Jacobian and Radau, BDF with the sparse Jacobian (of the
-  system without the mesh variation) on rtol 1e-3, 1e-4 over a fifth of the window (they
-  are far slower on this oscillatory, barely stiff system). Two right-hand sides, both on
+  system with the mean meshes: a simplified-Newton matrix) on rtol 1e-3, 1e-4 (they are
+  far slower on this oscillatory, barely stiff system). Two right-hand sides, both on
   the same compiled table force and mesh law: ``numpy`` (a Python function with numpy's
   products, M^-1 precomputed) and ``compiled`` (one numba function for the whole right-hand
   side, sparse products fused, called from a thin Python wrapper). Window times are CPU
@@ -226,8 +226,6 @@ def main(argv=None) -> dict:
     ref = solve(sys_, RK4(), TimeGrid(dt=dt / 8, duration=W, save_every=8 * save),
                 q0=sim.q0, v0=sim.v0)
     acc = Accuracy(gs, ref)
-    short = TimeGrid(dt=dt / 8, duration=W / 5, save_every=8 * save)
-    acc_short = Accuracy(gs, solve(sys_, RK4(), short, q0=sim.q0, v0=sim.v0))
     ours = solve(sys_, RK4(), wgrid, q0=sim.q0, v0=sim.v0)
     res["rk4_accuracy"] = a_ours = acc(ours.q, ours.v)
     res["rk4_meets_tol"] = a_ours["error"] <= args.tol
@@ -278,7 +276,7 @@ def main(argv=None) -> dict:
         rhs(0.0, y0)
         for method in ("RK45", "DOP853", "LSODA", "Radau", "BDF"):
             explicit = method in ("RK45", "DOP853")
-            Wm, a_m = (W, acc) if explicit else (W / 5, acc_short)
+            Wm, a_m = W, acc
             kw = {} if explicit else {"jac": jac_dense if method == "LSODA" else jac}
             for rtol in EXPLICIT_LADDER if explicit else IMPLICIT_LADDER:
                 def run(rtol=rtol, Wm=Wm, a_m=a_m, method=method, kw=kw, rhs=rhs,

@@ -4,10 +4,12 @@ Times the compiled kernel (deterministic and with stochastic pick resistances) a
 numpy-vectorised evaluation of the same deterministic sums in the same run, prints the
 ratio and writes benchmarks/results/loads.json. Goal (issue 3): well under 1 s.
 
-Issue 13: the broadband loads (src/shearer/loads/data/broadband-loads.toml: crescent chip,
-chip formation, hard inclusions, 004 random parts) against the preset's loads (average
-chip, neither chips nor inclusions, the same random parts), in the same run, interleaved,
-best of 5 each. Goal: the new loads add at most 0.2 s to a 20 s run.
+Issue 13: the preset's loads, the broadband ones since issue 13 (crescent chip, chip
+formation, hard inclusions, 004 random parts), against the loads of before (the same
+preset with the options set off: average chip, neither chips nor inclusions, the same
+random parts), in the same run, interleaved, each the minimum of 3 in CPU time
+(time.process_time: the machine is shared, wall time measures the other users) and, for
+reference, in wall time. Goal: the new loads add at most 0.2 s to a 20 s run.
 
     .venv/bin/python benchmarks/loads.py
 """
@@ -58,13 +60,18 @@ def numpy_forces(cfg, t, drum):
     return out
 
 
-def best(fn, n=3):
+def best(fn, n=3, clock=time.perf_counter):
     b = math.inf
     for _ in range(n):
-        t0 = time.perf_counter()
+        t0 = clock()
         fn()
-        b = min(b, time.perf_counter() - t0)
+        b = min(b, clock() - t0)
     return b
+
+
+#: the loads of before issue 13, by switching the preset's options off explicitly
+OLD_LOADS = {"condition.chip_mode": "average", "stochastic.chips.enabled": False,
+             "stochastic.inclusions.enabled": False}
 
 
 def main():
@@ -72,28 +79,31 @@ def main():
     det = load_config(LoadsConfig, preset="mg500-1130wd",
                       overrides={"stochastic.enabled": False,
                                  "condition.chip_mode": "average"}).settings
-    sto = load_config(LoadsConfig, preset="mg500-1130wd").settings
+    sto = load_config(LoadsConfig, preset="mg500-1130wd", overrides=OLD_LOADS).settings
     load_histories(det, t[:10])
     load_histories(sto, t[:10])
     ours_det = best(lambda: load_histories(det, t))
     ours_sto = best(lambda: load_histories(sto, t))
     ref = best(lambda: [numpy_forces(det, t, d) for d in ("front", "rear")], 1)
-    from shearer.loads.chips import broadband_config
-
-    new = broadband_config().settings
+    new = load_config(LoadsConfig, preset="mg500-1130wd").settings
+    assert new.stochastic.chips.enabled and new.condition.chip_mode == "local"
     load_histories(new, t[:10])
-    t_old, t_new = math.inf, math.inf
-    for _ in range(5):  # interleaved: the same machine load for both
-        t_old = min(t_old, best(lambda: load_histories(sto, t), 1))
-        t_new = min(t_new, best(lambda: load_histories(new, t), 1))
+    t_old, t_new, w_old, w_new = math.inf, math.inf, math.inf, math.inf
+    cpu = time.process_time
+    for _ in range(3):  # interleaved: the same machine load for both
+        t_old = min(t_old, best(lambda: load_histories(sto, t), 1, cpu))
+        t_new = min(t_new, best(lambda: load_histories(new, t), 1, cpu))
+        w_old = min(w_old, best(lambda: load_histories(sto, t), 1))
+        w_new = min(w_new, best(lambda: load_histories(new, t), 1))
     h = load_histories(det, t)
     agree = max(np.max(np.abs(h[i, 0] - numpy_forces(det, t, d)))
                 for i, d in enumerate(("front", "rear"))) / np.max(np.abs(h))
     res = {"samples": int(t.size), "drums": 2, "compiled_deterministic_s": ours_det,
            "compiled_stochastic_s": ours_sto, "numpy_deterministic_s": ref,
            "ratio_numpy_over_compiled": ref / ours_det, "max_rel_difference": float(agree),
-           "old_loads_s": t_old, "new_loads_s": t_new, "new_minus_old_s": t_new - t_old,
-           "ratio_new_over_old": t_new / t_old,
+           "old_loads_cpu_s": t_old, "new_loads_cpu_s": t_new,
+           "new_minus_old_cpu_s": t_new - t_old, "ratio_new_over_old": t_new / t_old,
+           "old_loads_wall_s": w_old, "new_loads_wall_s": w_new,
            "machine": f"{platform.platform()}, {platform.processor() or platform.machine()}",
            "date": dt.datetime.now(dt.UTC).isoformat(timespec="seconds")}
     print(f"20 s at 10 kHz, two drums ({t.size} samples each)")
@@ -102,10 +112,12 @@ def main():
     print(f"  numpy, deterministic    : {ref:.3f} s  ({ref / ours_det:.1f}x slower)")
     print(f"  max relative difference : {agree:.1e}")
     print(f"goal: well under 1 s -> {'MET' if ours_sto < 1.0 else 'NOT MET'}")
-    print("issue 13, broadband loads against the preset's (best of 5, interleaved):")
-    print(f"  old (average chip, no chips, no inclusions): {t_old:.3f} s")
-    print(f"  new (crescent chip, chips, inclusions)     : {t_new:.3f} s  "
-          f"({t_new / t_old:.2f}x, +{t_new - t_old:.3f} s)")
+    print("issue 13, the preset's broadband loads against the old ones (CPU time, min of 3,"
+          " interleaved):")
+    print(f"  old (average chip, no chips, no inclusions): {t_old:.3f} s CPU "
+          f"({w_old:.3f} s wall)")
+    print(f"  new (crescent chip, chips, inclusions)     : {t_new:.3f} s CPU "
+          f"({w_new:.3f} s wall)  ({t_new / t_old:.2f}x, +{t_new - t_old:.3f} s)")
     print(f"goal: at most +0.2 s -> {'MET' if t_new - t_old <= 0.2 else 'NOT MET'}")
     out = Path(__file__).parent / "results" / "loads.json"
     out.write_text(json.dumps(res, indent=2))

@@ -234,20 +234,38 @@ def test_residual_one_is_the_smooth_load():
     np.testing.assert_allclose(a, b, rtol=1e-8, atol=1e-8 * np.abs(b).max())
 
 
-def test_the_preset_keeps_the_old_loads():
-    """mg500-1130wd holds the chip and inclusion sections switched off and the average
-    chip: its loads are those of before issue 13 (bit for bit as without the sections)."""
+def test_the_preset_carries_the_broadband_loads():
+    """Since issue 13 mg500-1130wd is the broadband loads: crescent chip, chip formation
+    and inclusions on, the same settings as broadband-loads.toml (which extends it and
+    changes nothing), and loads that differ from those with both processes off."""
     from shearer.config.loader import load_config
     from shearer.loads.chips import events_from_config
     from shearer.loads.config import LoadsConfig
 
     cfg = load_config(LoadsConfig, preset="mg500-1130wd").settings
+    assert cfg.condition.chip_mode == "local"
+    assert cfg.stochastic.chips.enabled and cfg.stochastic.inclusions.enabled
+    assert cfg == _cfg()
+    ev = events_from_config(cfg.stochastic, 0)
+    assert ev is not None and ev.chips and ev.inclusions and ev.active
+    off = _cfg(**_over(NO_CHIPS, NO_INCL))
+    assert not np.array_equal(load_histories(cfg, T[:3000]), load_histories(off, T[:3000]))
+
+
+def test_the_options_off_keep_the_old_loads():
+    """The loads of before issue 13, with the options set off explicitly
+    (average-chip-loads.toml: the average chip, the chip and inclusion sections switched
+    off, the average-chip pick fit): bit for bit the loads without the sections."""
+    from shearer.loads.chips import average_chip_config, events_from_config
+
+    cfg = average_chip_config().settings
     assert cfg.condition.chip_mode == "average"
     assert not cfg.stochastic.chips.enabled and not cfg.stochastic.inclusions.enabled
     assert events_from_config(cfg.stochastic, 0) is None
     bare = cfg.model_copy(update={"stochastic": cfg.stochastic.model_copy(
         update={"chips": None, "inclusions": None})})
     assert np.array_equal(load_histories(cfg, T[:3000]), load_histories(bare, T[:3000]))
+    assert cfg.picks != _cfg().picks  # its own (average-chip) fit to 000 Table 1
 
 
 def test_deterministic_switch_turns_the_events_off():

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from shearer.config.loader import load_config
-from shearer.loads.chips import BROADBAND_LOADS, broadband_config
+from shearer.loads.chips import BROADBAND_LOADS, average_chip_config, broadband_config
 from shearer.loads.config import LoadsConfig
 from shearer.loads.correction import SHIPPED_TABLE, read_correction_table
 from shearer.loads.model import calibrate_traditional, traditional_match
@@ -19,15 +19,17 @@ def _max_errors(m):
 
 
 def test_crescent_chip_fits_table1_as_well_as_the_average_chip():
-    """calibrated, 000 Table 1: the picks of broadband-loads.toml, fitted with the
-    crescent chip, meet the 15 traditional values of 000 Table 1 per direction at least as
-    well (largest |error|, to 0.1 percentage point) as the best average-chip fit of the
-    same parameters, refitted here from the preset's values (which hold that fit)."""
+    """calibrated, 000 Table 1: the picks of the preset (= broadband-loads.toml), fitted
+    with the crescent chip, meet the 15 traditional values of 000 Table 1 per direction at
+    least as well (largest |error|, to 0.1 percentage point) as the best average-chip fit
+    of the same parameters, refitted here from the values of average-chip-loads.toml (the
+    preset's before issue 13, which hold that fit)."""
     tab = read_correction_table(SHIPPED_TABLE)
     cfg = broadband_config().settings
     assert cfg.condition.chip_mode == "local"
     local = _max_errors(traditional_match(cfg, tab))
-    avg = load_config(LoadsConfig, preset="mg500-1130wd").settings
+    assert cfg == load_config(LoadsConfig, preset="mg500-1130wd").settings
+    avg = average_chip_config().settings
     assert avg.condition.chip_mode == "average"
     values, res = calibrate_traditional(avg, tab)
     assert res.success

@@ -62,7 +62,8 @@ def test_lift_cylinder_variants_in_the_model():
         p = model.parameters()
         assert p.k_qtx == stiffness_at_angle(op.front_lift_angle, model.cylinder(), form)
         assert p.k_htx == stiffness_at_angle(op.rear_lift_angle, model.cylinder(), form)
-    assert printed.parameters().k_qtx == pytest.approx(1.188e10, rel=1e-3)
+    at_700 = _ts(**{"cylinder.variant": "printed", "cylinder.bulk_modulus": "700 MPa"})
+    assert at_700.parameters().k_qtx == pytest.approx(1.188e10, rel=1e-3)  # the doc's value
     assert printed.parameters().k_qtx / phys.parameters().k_qtx > 50
 
 

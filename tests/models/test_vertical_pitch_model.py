@@ -81,11 +81,15 @@ def test_short_run_pins_bear(vp):
 
 
 def test_calibrated_modes_match_table7(vp):
-    """The calibrated J puts the front drum-arm swing mode at 14.24 Hz and the calibrated
-    traction-part joints (support_traction = walking_traction) the front-end heave mode,
-    the mode with the largest walking-box share, at 8.76 Hz (001 Table 7). The simulated
-    spectra do not meet the targets (they lock onto the 9.6 Hz drum-load line; see the
-    note), which is why this test is about the modes."""
+    """calibrated, 001 Table 7. The arm J is fitted to the mode: the front drum-arm swing
+    mode is at 14.24 Hz and calibrate_arm returns the preset's J. The traction-part -
+    support joint k_zy5 is fitted (issue 13) to the spectrum peak of y12 under the
+    broadband loads, seed mean of load seeds 0-3 (20 s, base condition): that mean is
+    within 5 % of 8.76 Hz; the front-end heave mode (largest y12 share) stays within 5 %
+    of it too, below the mode fit of k_zy5 = k_zy12 (calibrate_supports). The simulated
+    rocker arm does not meet 14.24 Hz (docs/models/vertical_pitch.md)."""
+    from shearer.models.pipeline import run_model
+    from shearer.models.registry import get_model
     from shearer.models.vertical_pitch.calibration import (
         TABLE7,
         calibrate_arm,
@@ -94,11 +98,16 @@ def test_calibrated_modes_match_table7(vp):
     )
 
     v = vp.config.vertical
-    assert v.walking_traction == v.support_traction
     assert mode_frequency(vp, "beta1") == pytest.approx(TABLE7["y2"], rel=0.005)
-    assert mode_frequency(vp, "y12") == pytest.approx(TABLE7["y12"], rel=0.005)
     assert calibrate_arm(vp) == pytest.approx(v.arm_second_moment, rel=0.01)  # the preset
-    assert calibrate_supports(vp) == pytest.approx(v.walking_traction, rel=0.01)  # holds fits
+    assert mode_frequency(vp, "y12") == pytest.approx(TABLE7["y12"], rel=0.05)
+    assert calibrate_supports(vp) > v.support_traction  # the mode fit is stiffer
+    m = get_model("vertical-pitch")
+    peaks = []
+    for seed in range(4):
+        s = run_model(m, m.load(overrides={"stochastic.seed": seed})).summary
+        peaks.append(float(s.loc[s.dof == "y12", "welch_hz"].iloc[0]))
+    assert np.mean(peaks) == pytest.approx(TABLE7["y12"], rel=0.05), peaks
 
 
 def test_zero_clearance_linear_limit_matches_modes():

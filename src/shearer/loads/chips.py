@@ -93,19 +93,36 @@ import numpy as np
 
 from .drum import EVENT_FIELDS, event_key
 
-#: The shipped configuration with these loads on (extends ``mg500-1130wd``; crescent chip
-#: with the pick parameters refitted to 000 Table 1, chips and inclusions enabled).
+#: The shipped configuration with these loads on. Since issue 13 they are the
+#: ``mg500-1130wd`` preset's own loads (crescent chip with the pick parameters refitted to
+#: 000 Table 1, chips and inclusions enabled): the file extends the preset and changes
+#: nothing; it is kept for the ``--config`` commands written with it.
 BROADBAND_LOADS = Path(__file__).with_name("data") / "broadband-loads.toml"
 
+#: The loads of before issue 13 (and the machine keys calibrated to modes under them):
+#: average chip thickness (004 Eq. (15)-(17)) with the picks fitted for it to 000 Table 1,
+#: chip formation and inclusions off; extends ``mg500-1130wd``.
+AVERAGE_CHIP_LOADS = Path(__file__).with_name("data") / "average-chip-loads.toml"
 
-def broadband_config(overrides: dict | None = None):
-    """The load sections of :data:`BROADBAND_LOADS` (``LoadedConfig``) with ``overrides``."""
+
+def _loads_file(path: Path, overrides: dict | None):
     from ..config.loader import load_config
     from ..config.machine import MACHINE_SECTIONS
     from .config import LoadsConfig
 
-    return load_config(LoadsConfig, path=BROADBAND_LOADS, overrides=overrides,
+    return load_config(LoadsConfig, path=path, overrides=overrides,
                        known_sections=MACHINE_SECTIONS)
+
+
+def broadband_config(overrides: dict | None = None):
+    """The load sections of :data:`BROADBAND_LOADS` (``LoadedConfig``) with ``overrides``."""
+    return _loads_file(BROADBAND_LOADS, overrides)
+
+
+def average_chip_config(overrides: dict | None = None):
+    """The load sections of :data:`AVERAGE_CHIP_LOADS` (the loads of before issue 13,
+    ``LoadedConfig``) with ``overrides``."""
+    return _loads_file(AVERAGE_CHIP_LOADS, overrides)
 
 
 @dataclass(frozen=True)

@@ -4,7 +4,8 @@ the modal transient of 2 s at 1e-4 s with 100 modes.
 
 Run from the repository root::
 
-    .venv/bin/python benchmarks/fe.py [--skip-730k] [--modes 30]
+    .venv/bin/python benchmarks/fe.py [--skip-337k] [--skip-730k] [--skip-convergence]
+                                      [--skip-transient] [--modes 30] [--sizes S1,S2,...]
 
 What is measured
 ----------------
@@ -16,9 +17,11 @@ What is measured
   the other users' load too: ``machine.load_average``), ``setup_337k_s`` the rest;
   ``modes_337k_peak_gb`` the child's peak memory (assembly included). The element size
   is searched (meshing only) so that the P2 DOF count lands within 5 % of the target;
-* the convergence of the first 10 elastic frequencies over three element sizes (ratio
-  sqrt 2): observed rate ``p = log((f1 - f2) / (f2 - f3)) / log(sqrt 2)`` per mode (the
-  curvature-based sizing at the holes keeps the refinement from being exactly uniform);
+* the convergence of the first 10 elastic frequencies over element sizes ``--sizes``
+  meshed as one uniformly refined family (``grading="scaled"``):
+  :func:`shearer.fe.housing.convergence_study`, the observed order of every three
+  consecutive sizes (Richardson, unequal ratios allowed) and the extrapolated
+  frequencies;
 * the modal transient of 2 s at 1e-4 s (20001 steps) with 100 modes under the demo
   bearing loads: the modal Newmark integration and sensor projection alone
   (``transient_2s_100modes_s``) and the whole call with the static correction and the
@@ -26,7 +29,8 @@ What is measured
 
 Goals (issue 16): 30 modes of ~337k DOFs in at most 45 s and 3 GB; ~730k DOFs in at most
 120 s and 8 GB; the 2 s modal transient with 100 modes under 1 s. Writes
-``benchmarks/results/fe.json``.
+``benchmarks/results/fe.json``; ``--skip-*`` runs only parts and keeps the other figures
+of an existing file (each part records the machine's load average before and after it).
 """
 
 from __future__ import annotations
@@ -80,13 +84,15 @@ def find_size(target: int, start: float) -> tuple[float, int]:
 def _child(size: float, n_modes: int, queue) -> None:
     from shearer.fe.housing import prepare
 
+    load0 = os.getloadavg()
     t0, c0 = time.perf_counter(), time.process_time()
     run = prepare(size=size, order=2)
     t1, c1 = time.perf_counter(), time.process_time()
     modes = run.modes(n_modes)
     t2, c2 = time.perf_counter(), time.process_time()
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024 ** 2  # kB -> GB
-    queue.put({"size_m": size, "dofs": run.fe.n_dofs, "reduced_dofs": run.red.n_dofs,
+    queue.put({"load_average_before": load0, "load_average_after": os.getloadavg(),
+               "size_m": size, "dofs": run.fe.n_dofs, "reduced_dofs": run.red.n_dofs,
                "tetrahedra": run.fe.mesh.n_elements, "setup_s": t1 - t0,
                "modes_s": t2 - t1, "setup_cpu_s": c1 - c0, "modes_cpu_s": c2 - c1,
                "peak_gb": peak, "factoriser": modes.factoriser,
@@ -104,19 +110,12 @@ def in_child(size: float, n_modes: int) -> dict:
     return out
 
 
-def convergence(sizes=(0.12, 0.085, 0.06)) -> dict:
-    from shearer.fe.housing import prepare
+def convergence(sizes) -> dict:
+    from shearer.fe.housing import convergence_study
 
-    f = []
-    for s in sizes:
-        run = prepare(size=s, order=2)
-        f.append(run.modes(10).frequencies)
-    f = np.array(f)
-    r = sizes[0] / sizes[1]
-    with np.errstate(invalid="ignore", divide="ignore"):
-        rate = np.log((f[0] - f[1]) / (f[1] - f[2])) / math.log(r)
-    return {"sizes_m": list(sizes), "frequencies_hz": f.tolist(),
-            "observed_rate": [None if not np.isfinite(x) else float(x) for x in rate]}
+    load0 = os.getloadavg()
+    out = convergence_study(sizes, n_modes=10, order=2, grading="scaled")
+    return out | {"load_average_before": load0, "load_average_after": os.getloadavg()}
 
 
 def transient(size: float = 0.06, n_modes: int = 100) -> dict:
@@ -144,18 +143,24 @@ def transient(size: float = 0.06, n_modes: int = 100) -> dict:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--modes", type=int, default=30)
+    ap.add_argument("--skip-337k", action="store_true")
     ap.add_argument("--skip-730k", action="store_true")
     ap.add_argument("--skip-convergence", action="store_true")
+    ap.add_argument("--skip-transient", action="store_true")
+    ap.add_argument("--sizes", default="0.09,0.0636,0.045,0.0318",
+                    help="element sizes of the convergence study, m")
     args = ap.parse_args()
     from shearer.fe.modes import available_factorisers
 
-    out: dict = {"created": _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds"),
-                 "machine": {"cpu_count": os.cpu_count(), "platform": platform.platform(),
-                             "load_average": os.getloadavg()},
-                 "factorisers_available": list(available_factorisers()),
-                 "goals": {"modes_337k_s": 45, "modes_337k_peak_gb": 3, "modes_730k_s": 120,
-                           "modes_730k_peak_gb": 8, "transient_2s_100modes_s": 1}}
-    targets = [("337k", 337_000, 0.0247)] + ([] if args.skip_730k else [("730k", 730_000, 0.0145)])
+    out: dict = json.loads(OUT.read_text()) if OUT.is_file() else {}
+    out.update({"created": _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds"),
+                "machine": {"cpu_count": os.cpu_count(), "platform": platform.platform(),
+                            "load_average": os.getloadavg()},
+                "factorisers_available": list(available_factorisers()),
+                "goals": {"modes_337k_s": 45, "modes_337k_peak_gb": 3, "modes_730k_s": 120,
+                          "modes_730k_peak_gb": 8, "transient_2s_100modes_s": 1}})
+    targets = ([] if args.skip_337k else [("337k", 337_000, 0.0247)]) + \
+        ([] if args.skip_730k else [("730k", 730_000, 0.0175)])
     for name, target, start in targets:
         size, n = find_size(target, start)
         print(f"{name}: element size {size:.4f} m -> {n} P2 DOFs", flush=True)
@@ -166,17 +171,20 @@ def main() -> None:
         out[f"modes_{name}_cpu_s"] = r["modes_cpu_s"]
         out[f"case_{name}"] = r
         print(f"  {r['dofs']} DOFs: setup {r['setup_s']:.1f} s, {args.modes} modes "
-              f"{r['modes_s']:.1f} s ({r['factoriser']}), peak {r['peak_gb']:.2f} GB",
-              flush=True)
+              f"{r['modes_s']:.1f} s ({r['factoriser']}), peak {r['peak_gb']:.2f} GB; "
+              f"{r['timings']}; load {r['load_average_before']} -> "
+              f"{r['load_average_after']}", flush=True)
     if not args.skip_convergence:
-        out["convergence"] = convergence()
-        print("convergence rates:", out["convergence"]["observed_rate"], flush=True)
-    tr = transient()
-    out["transient_2s_100modes_s"] = tr["integration_s"]
-    out["transient_2s_100modes_full_s"] = tr["full_s"]
-    out["transient"] = tr
-    print(f"transient 2 s / 1e-4 s / 100 modes: {tr['integration_s']:.2f} s integration, "
-          f"{tr['full_s']:.2f} s with static correction and stress search", flush=True)
+        out["convergence"] = convergence([float(x) for x in args.sizes.split(",")])
+        print("convergence orders:", out["convergence"]["observed_order"], flush=True)
+    if not args.skip_transient:
+        tr = transient()
+        out["transient_2s_100modes_s"] = tr["integration_s"]
+        out["transient_2s_100modes_full_s"] = tr["full_s"]
+        out["transient"] = tr
+        print(f"transient 2 s / 1e-4 s / 100 modes: {tr['integration_s']:.2f} s "
+              f"integration, {tr['full_s']:.2f} s with static correction and stress "
+              f"search", flush=True)
     out["machine"]["load_average_end"] = os.getloadavg()
     OUT.parent.mkdir(exist_ok=True)
     OUT.write_text(json.dumps(out, indent=2))

@@ -114,10 +114,26 @@ def _hole_surfaces(gmsh, hole: Hole, half_span: float) -> list[int]:
     return [t for _, t in tags]
 
 
+GRADINGS = ("curvature", "scaled")
+CURVATURE_ELEMENTS = 16
+"""Elements per 2 pi of a hole's circumference at the preset's element size (assumed:
+16 keeps the chord's area error of a bore below 3 %)."""
+
+
 def build_housing(settings: HousingConfig, size: float | None = None,
-                  workdir: str | Path | None = None) -> Housing:
+                  workdir: str | Path | None = None, grading: str = "curvature") -> Housing:
     """Build, mesh (element size ``size``, default ``settings.mesh.size``) and read the
-    housing. The Gmsh file goes to ``workdir`` (default: a temporary folder)."""
+    housing. The Gmsh file goes to ``workdir`` (default: a temporary folder).
+
+    ``grading``: how the holes are resolved. ``curvature``: a fixed
+    :data:`CURVATURE_ELEMENTS` elements per circle at every ``size`` (the holes keep
+    their mesh when ``size`` changes); ``scaled``: ``CURVATURE_ELEMENTS x
+    settings.mesh.size / size`` per circle, so the whole size field scales with ``size``
+    (a uniformly refined family, for mesh convergence; both give the same mesh at the
+    preset's size)."""
+    if grading not in GRADINGS:
+        raise ConfigError(f"must be one of {', '.join(GRADINGS)} (got {grading!r})",
+                          key="grading")
     gmsh = _gmsh()
     size = float(size or settings.mesh.size)
     holes = holes_of(settings)
@@ -141,7 +157,9 @@ def build_housing(settings: HousingConfig, size: float | None = None,
             gmsh.model.addPhysicalGroup(2, surfaces, name=hole.name)
         gmsh.option.setNumber("Mesh.MeshSizeMax", size)
         gmsh.option.setNumber("Mesh.MeshSizeMin", size / 5)
-        gmsh.option.setNumber("Mesh.MeshSizeFromCurvature", 16)
+        per_circle = CURVATURE_ELEMENTS * (settings.mesh.size / size
+                                           if grading == "scaled" else 1.0)
+        gmsh.option.setNumber("Mesh.MeshSizeFromCurvature", per_circle)
         gmsh.option.setNumber("Mesh.ElementOrder", 1)
         gmsh.option.setNumber("Mesh.Optimize", 1)
         gmsh.model.mesh.generate(3)

@@ -53,14 +53,15 @@ class HousingRun:
 
 def prepare(path=None, size: float | None = None, order: int | None = None,
             free: bool = False, fix=None, workdir=None,
-            bearings: str = "rigid") -> HousingRun:
+            bearings: str = "rigid", grading: str = "curvature") -> HousingRun:
     """Build, mesh, assemble and reduce the housing of ``path`` (default built-in).
     ``bearings``: coupling of the bearing bores, ``rigid`` (004 Section 4.1) or
-    ``distributing``; the hinge eyes are always rigid (they are pinned)."""
+    ``distributing``; the hinge eyes are always rigid (they are pinned); ``grading``:
+    how the mesh resolves the holes (:func:`~shearer.fe.geometry.build_housing`)."""
     loaded = load_housing(path)
     s = loaded.settings
     t0 = time.perf_counter()
-    housing = build_housing(s, size=size, workdir=workdir)
+    housing = build_housing(s, size=size, workdir=workdir, grading=grading)
     t1 = time.perf_counter()
     fe = assemble(housing.mesh, s.material, order or s.mesh.order)
     t2 = time.perf_counter()
@@ -88,3 +89,49 @@ def demo_loads(duration: float = 0.2, dt: float = 1e-4, groups=None):
         forces[g] = np.column_stack([amp * ramp * np.sin(w * t), np.zeros_like(t),
                                      amp * ramp * np.cos(w * t)])
     return Loads(t, forces)
+
+
+def convergence_study(sizes=(0.09, 0.0636, 0.045, 0.0318), n_modes: int = 10,
+                      order: int = 2, grading: str = "scaled", path=None,
+                      free: bool = False) -> dict:
+    """Mesh convergence of the housing's first ``n_modes`` frequencies (service support
+    unless ``free``; the elastic modes only).
+
+    Each size is meshed with ``grading`` (default ``scaled``: the whole size field, holes
+    included, scales with the size, so the meshes are one uniformly refined family), and
+    every three consecutive sizes give the observed order and the Richardson
+    extrapolation of each frequency (:func:`~shearer.fe.reference.observed_order`).
+    Frequencies are paired by their rank: two modes that swap places between meshes
+    spoil that pair's order. Returns sizes, DOFs, frequencies (Hz, one row per size),
+    ``observed_order`` and ``extrapolated_hz`` (one row per triple) and the relative
+    error of each mesh against the finest triple's extrapolation."""
+    from .reference import observed_order
+
+    sizes = sorted((float(x) for x in sizes), reverse=True)
+    if len(sizes) < 3:
+        raise ValueError("a convergence study needs at least three sizes")
+    f, dofs, wall = [], [], []
+    for size in sizes:
+        t = time.perf_counter()
+        run = prepare(path, size=size, order=order, free=free, grading=grading)
+        modes = run.modes(n_modes + (6 if free else 0))
+        f.append(modes.frequencies[modes.elastic][:n_modes])
+        dofs.append(run.red.n_dofs)
+        wall.append(time.perf_counter() - t)
+        del run, modes
+    f = np.array(f)
+    orders, extra = [], []
+    for k in range(len(sizes) - 2):
+        p, fs = observed_order(sizes[k:k + 3], f[k:k + 3])
+        orders.append(p)
+        extra.append(fs)
+    best = extra[-1]
+    return {"sizes_m": sizes, "grading": grading, "order": order, "reduced_dofs": dofs,
+            "wall_s": wall, "frequencies_hz": f.tolist(),
+            "observed_order": [_nan_to_none(p) for p in orders],
+            "extrapolated_hz": [_nan_to_none(x) for x in extra],
+            "relative_error": [_nan_to_none(row / best - 1) for row in f]}
+
+
+def _nan_to_none(a) -> list:
+    return [None if not np.isfinite(x) else float(x) for x in np.asarray(a, dtype=float)]

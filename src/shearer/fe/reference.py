@@ -75,3 +75,49 @@ def timoshenko_cantilever(E: float, nu: float, rho: float, L: float, area: float
     b = brentq(eq, 0.5 * b_eb, b_eb * (1 + 1e-12))
     omega = b * math.sqrt(E * inertia / (rho * area * L ** 4))
     return omega / (2 * math.pi)
+
+
+def observed_order(h, f):
+    """Observed convergence order and Richardson extrapolation from three meshes.
+
+    ``h``: three element sizes (any ratios), ``f``: the quantity on each, shape (3, ...)
+    (e.g. several frequencies per mesh). With ``f_i = f* + C h_i^p`` (Richardson;
+    Roache 1998, Verification and Validation in Computational Science and Engineering,
+    generalised to unequal ratios) ``p`` solves
+
+        (f_1 - f_2) / (f_2 - f_3) = (h_1^p - h_2^p) / (h_2^p - h_3^p),
+
+    and ``f* = f_3 - (f_2 - f_3) h_3^p / (h_2^p - h_3^p)``. Returns ``(p, f*)``; ``p`` is
+    NaN where the differences change sign (no monotone convergence) or no root lies in
+    0.05 .. 20.
+
+    >>> import numpy as np
+    >>> p, fs = observed_order([0.4, 0.2, 0.1], 3.0 + 0.5 * np.array([0.4, 0.2, 0.1]) ** 4)
+    >>> round(float(p), 9), round(float(fs), 9)
+    (4.0, 3.0)
+    """
+    import numpy as np
+
+    h = np.asarray(h, dtype=float)
+    f = np.asarray(f, dtype=float)
+    if h.shape != (3,) or f.shape[0] != 3 or not (h[0] > h[1] > h[2] > 0):
+        raise ValueError("observed_order needs three decreasing sizes and (3, ...) values")
+    d12, d23 = f[0] - f[1], f[1] - f[2]
+    flat_p = np.full(np.shape(d12), np.nan).ravel()
+    flat_s = np.full(flat_p.shape, np.nan)
+    for k, (a, b) in enumerate(zip(np.ravel(d12), np.ravel(d23), strict=True)):
+        if a * b <= 0:
+            continue
+        ratio = a / b
+
+        def g(p, ratio=ratio):
+            return (h[0] ** p - h[1] ** p) / (h[1] ** p - h[2] ** p) - ratio
+
+        lo, hi = 0.05, 20.0
+        if g(lo) * g(hi) > 0:
+            continue
+        p = brentq(g, lo, hi, xtol=1e-12)
+        flat_p[k] = p
+        flat_s[k] = np.ravel(f[2])[k] - b * h[2] ** p / (h[1] ** p - h[2] ** p)
+    shape = np.shape(d12)
+    return flat_p.reshape(shape), flat_s.reshape(shape)

@@ -186,3 +186,40 @@ def test_bad_variant_names_file_row_and_reason(tmp_path):
     with pytest.raises(ConfigError, match="variant: 'tie_bars' is not a law") as err:
         read_cases([path])
     assert "bad.csv" in str(err.value) and "row 2 (v)" in str(err.value)
+
+
+def test_validate_config_replaces_the_machine_preset(tmp_path):
+    """``--config FILE``: the drum loads and the machine models run on the file (here the
+    loads of before issue 13, average-chip-loads.toml) instead of the preset; ours equal
+    the values computed from the file directly and differ from the preset's."""
+    from shearer.loads.chips import AVERAGE_CHIP_LOADS, average_chip_config
+    from shearer.loads.correction import SHIPPED_TABLE, read_correction_table
+    from shearer.loads.model import table_comparison
+    from shearer.models.pipeline import run_model
+    from shearer.models.registry import get_model
+    from shearer.validation.ours import BASE
+
+    rows = [_row("load"), _row("walk-rms", "1", "1.0", "rel", "traction-swing", "x4:acc_rms")]
+    rows[1][4] = "m/s^2"
+    cases = read_cases([_write(tmp_path / "c.csv", rows)])
+    new = run_validation(cases, duration=2.0, config=AVERAGE_CHIP_LOADS)
+    old = run_validation(cases, duration=2.0)
+    cmp = table_comparison(average_chip_config().settings, read_correction_table(SHIPPED_TABLE))
+    sel = cmp[(cmp.speed_m_per_min == 3.0) & (cmp.direction == "x")]
+    assert new.ours.iloc[0] == pytest.approx(float(sel.traditional_ours_kN.iloc[0]))
+    m = get_model("traction-swing")
+    s = run_model(m, m.load(None, AVERAGE_CHIP_LOADS,
+                            {**BASE, **m.duration_overrides(2.0)})).summary
+    assert new.ours.iloc[1] == pytest.approx(float(s[s.dof == "x4"].acc_rms.iloc[0]))
+    assert new.ours.iloc[0] != pytest.approx(old.ours.iloc[0], rel=1e-6)
+    assert new.ours.iloc[1] != pytest.approx(old.ours.iloc[1], rel=1e-6)
+
+
+def test_validate_bad_config_exits_2(tmp_path):
+    good = _write(tmp_path / "good.csv", [_row("ok")])
+    r = _cli("--cases", str(good), "--config", str(tmp_path / "none.toml"))
+    assert r.returncode == 2 and "none.toml" in r.stderr and "Traceback" not in r.stderr
+    bad = tmp_path / "bad.toml"
+    bad.write_text('[preset]\nextends = "mg500-1130wd"\n[pickz]\nx = 1\n')
+    r = _cli("--cases", str(good), "--config", str(bad))
+    assert r.returncode == 2 and "bad.toml" in r.stderr and "Traceback" not in r.stderr

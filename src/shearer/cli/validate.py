@@ -37,6 +37,10 @@ def validate_cmd(
                         "src/shearer/validation/data/*.csv")] = None,
     duration: Annotated[float | None, typer.Option(
         help="simulated time of the machine-model runs, s (default: the preset's 20 s)")] = None,
+    config: Annotated[Path | None, typer.Option(
+        "--config", help="configuration file (TOML, usually extending mg500-1130wd, e.g. "
+                         "a calibrated.toml) for the drum loads and the machine models "
+                         "instead of the preset; the other models keep theirs")] = None,
 ):
     """Published numbers of the papers against ours; exits 0 when every case passes, 1
     otherwise."""
@@ -44,15 +48,19 @@ def validate_cmd(
 
     if duration is not None and not duration > 0:
         raise ConfigError(f"must be > 0 (got {duration})", file="command line", key="--duration")
+    if config is not None and not config.is_file():
+        raise ConfigError("no such file", file=str(config), key="--config")
     table_in = read_cases(cases or None)
     if out is not None:
         from ..results import check_writable
 
         check_writable(out)
     res = run_validation(table_in, duration,
-                         progress=lambda m: say(f"  running {m} ...", console=err_console))
+                         progress=lambda m: say(f"  running {m} ...", console=err_console),
+                         config=config)
     t = Table("case", "basis", "quantity", "published", "ours", "unit", "rel. err", "tol.", "",
-              box=None, title="published against ours")
+              box=None, title="published against ours" + (
+                  f" (drum loads and machine models: {config})" if config else ""))
     for r in res.rename(columns={"pass": "pass_"}).itertuples():
         t.add_row(plain(r.case), plain(r.basis), plain(r.quantity), f"{r.published:.4g}",
                   f"{r.ours:.4g}", plain(r.unit), f"{100 * r.rel_error:+.1f} %",

@@ -57,10 +57,13 @@ def judge(published: float, ours: float, tolerance: float, check: str) -> tuple[
 
 
 def run_validation(cases: pd.DataFrame | None = None, duration: float | None = None,
-                   progress=None) -> pd.DataFrame:
-    """One row per case: the output columns plus unit, description, note and error."""
+                   progress=None, config=None) -> pd.DataFrame:
+    """One row per case: the output columns plus unit, description, note and error.
+    ``config``: a configuration file (path) for the drum loads and the models of the
+    machine description instead of the ``mg500-1130wd`` preset
+    (:mod:`shearer.validation.ours`)."""
     cases = read_cases() if cases is None else cases
-    outcomes = compute(cases, duration, progress)
+    outcomes = compute(cases, duration, progress, config)
     rows = []
     for r, o in zip(cases.itertuples(), outcomes, strict=True):
         ours, error = None, o.error

@@ -14,6 +14,14 @@ Targets (the ``target`` column of the case tables):
   Hz), ``acc_mean`` / ``acc_rms`` (DOF unit
   / s^2), ``*_s`` in s, others in the DOF unit; the cutting arm's DOFs are its groups,
   e.g. ``theta_g2:transient_duration_s`` (s).
+
+``config`` (``shearer validate --config FILE``): a user configuration file, typically one
+that ``extends`` the ``mg500-1130wd`` machine description (``calibrated.toml`` of
+``shearer calibrate``, ``src/shearer/loads/data/average-chip-loads.toml``). It replaces the
+default preset of the drum loads and of every model that reads the machine description
+(a model with ``known_sections``: traction-swing, vertical-pitch); the other models (the
+002 cutting arm, cugh) keep their own presets. A file that does not fit a model is a
+ConfigError naming the file, the key and the reason.
 """
 
 from __future__ import annotations
@@ -37,14 +45,14 @@ class Outcome:
         self.value, self.unit, self.error = value, unit, error
 
 
-def _drum_loads(duration) -> Callable[[str], Outcome]:
+def _drum_loads(duration, config=None) -> Callable[[str], Outcome]:
     from ..config.loader import load_config
     from ..loads.config import LoadsConfig
     from ..loads.correction import SHIPPED_TABLE, read_correction_table
     from ..loads.model import table_comparison
 
-    loaded = load_config(LoadsConfig, preset="mg500-1130wd", model="loads",
-                         known_sections=MACHINE_SECTIONS)
+    loaded = load_config(LoadsConfig, preset=None if config else "mg500-1130wd",
+                         path=config, model="loads", known_sections=MACHINE_SECTIONS)
     cmp = table_comparison(loaded.settings, read_correction_table(SHIPPED_TABLE))
 
     def get(target: str) -> Outcome:
@@ -58,10 +66,11 @@ def _drum_loads(duration) -> Callable[[str], Outcome]:
     return get
 
 
-def _model_run(name: str, duration, variant: str = "") -> Callable[[str], Outcome]:
-    """A model of the registry run once on its default preset at the base condition
-    (where its configuration has the keys), in ``variant``: targets ``DOF:STAT`` of its
-    summary."""
+def _model_run(name: str, duration, variant: str = "",
+               config=None) -> Callable[[str], Outcome]:
+    """A model of the registry run once on its default preset (or, for a model of the
+    machine description, on ``config``) at the base condition (where its configuration
+    has the keys), in ``variant``: targets ``DOF:STAT`` of its summary."""
     from ..models.pipeline import run_model
     from ..models.registry import get_model
     from ..models.variants import variant_overrides
@@ -71,7 +80,8 @@ def _model_run(name: str, duration, variant: str = "") -> Callable[[str], Outcom
     over.update(variant_overrides(name, variant))
     if model.known_sections:  # --duration: the machine models' runs (the others keep theirs)
         over.update(model.duration_overrides(duration))
-    summary = run_model(model, model.load(None, None, over)).summary
+    config = config if model.known_sections else None
+    summary = run_model(model, model.load(None, config, over)).summary
 
     def get(target: str) -> Outcome:
         dof, stat = _split(target, 2)
@@ -95,21 +105,22 @@ def _split(target: str, n: int) -> list[str]:
     return parts
 
 
-def _runner(model: str, variant: str = "") -> Callable:
+def _runner(model: str, variant: str = "", config=None) -> Callable:
     if model == "drum-loads":
-        return _drum_loads
+        return lambda d: _drum_loads(d, config)
     if model == "cugh":  # 004 end to end: CONDITION:DOF:STAT (shearer.cugh.validation)
         from ..cugh.validation import runner
 
         return runner
-    return lambda d: _model_run(model, d, variant)
+    return lambda d: _model_run(model, d, variant, config)
 
 
 def compute(cases: pd.DataFrame, duration: float | None = None,
-            progress: Callable[[str], None] | None = None) -> list[Outcome]:
+            progress: Callable[[str], None] | None = None, config=None) -> list[Outcome]:
     """Our value for each case row (in row order). A model that fails to run (divergence,
     an error of the toolkit) gives every case of that model (and variant) an Outcome with
-    the error."""
+    the error. ``config``: a configuration file for the drum loads and the models of the
+    machine description (module docstring)."""
     getters: dict[tuple[str, str], Callable[[str], Outcome] | str] = {}
     out = []
     for r in cases.itertuples():
@@ -119,7 +130,7 @@ def compute(cases: pd.DataFrame, duration: float | None = None,
             if progress:
                 progress(r.model + (f" ({variant})" if variant else ""))
             try:
-                getters[key] = _runner(r.model, variant)(duration)
+                getters[key] = _runner(r.model, variant, config)(duration)
             except ConfigError:
                 raise
             except ShearerError as exc:

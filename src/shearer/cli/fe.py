@@ -9,6 +9,7 @@ Table 5). Heavy libraries are imported inside the commands.
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 from typing import Annotated
 
@@ -181,6 +182,168 @@ def _read_forces(path: Path):
     return Loads(df["time"].to_numpy(dtype=float), forces)
 
 
+#: the model name an ``fe transient`` folder's hot_spots.nc gives (``shearer fatigue``:
+#: its parts say ``model = "fe-transient"``)
+FE_TRANSIENT_MODEL = "fe-transient"
+_NUMBER = re.compile(r"^\s*[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?\s*$")
+
+
+def _cli_error(message: str, key: str) -> ConfigError:
+    return ConfigError(message, file="command line", key=key)
+
+
+def _length_with_unit(value: str, key: str) -> float:
+    """A length that states its unit ('0.2 m', '150 mm'): a bare number is refused (m or
+    mm would be a guess)."""
+    if _NUMBER.match(value):
+        raise _cli_error(f"{value!r} has no unit: give a length with its unit, e.g. "
+                         f"'{value.strip()} m' or '{value.strip()} mm'", key)
+    d = _quantity(value, "m", key)
+    if not d >= 0:
+        raise _cli_error(f"must be >= 0 m (got {value!r})", key)
+    return d
+
+
+def _points(values: list[str]) -> dict[str, tuple[float, float, float]]:
+    """``[NAME=]x,y,z`` (m, or each with a unit) -> name -> (x, y, z) m."""
+    out: dict[str, tuple[float, float, float]] = {}
+    for k, text in enumerate(values, start=1):
+        name, sep, xyz = text.partition("=")
+        name = name.strip() if sep else f"point{k}"
+        xyz = xyz if sep else text
+        parts = xyz.split(",")
+        if not name or len(parts) != 3:
+            raise _cli_error(f"{text!r}: give x,y,z (m, or each with a unit) or "
+                             "NAME=x,y,z", "--hot-spot-point")
+        if name in out:
+            raise _cli_error(f"the point name {name!r} is given twice", "--hot-spot-point")
+        try:
+            out[name] = tuple(_quantity(c.strip(), "m", "--hot-spot-point") for c in parts)
+        except ConfigError as exc:
+            raise _cli_error(f"{text!r}: a coordinate is not a length ({exc.reason})",
+                             "--hot-spot-point") from None
+    return out
+
+
+def _hot_spot_spec(count, distance, point, group, coupled, holes):
+    """The :class:`~shearer.fe.hot_spots.HotSpotSpec` of the hot-spot options (None: no
+    hot spots asked for). Every check that needs no mesh is made here, before the
+    housing is built."""
+    from ..fe.hot_spots import HotSpotSpec
+
+    if count is None and distance is not None:
+        raise _cli_error("goes with --hot-spots K (the least distance between the K "
+                         "peaks)", "--hot-spot-distance")
+    if count is None and not point and not group:
+        return None
+    if count is not None and count < 1:
+        raise _cli_error(f"must be at least 1 (got {count}): the number of places of "
+                         "highest von Mises stress to follow", "--hot-spots")
+    d = None if distance is None else _length_with_unit(distance, "--hot-spot-distance")
+    points = _points(point or [])
+    peaks = {f"peak{i}" for i in range(1, (count or 0) + 1)}
+    for name in points:
+        if name in peaks or name in (group or []):
+            raise _cli_error(f"the name {name!r} is taken by a peak or a group",
+                             "--hot-spot-point")
+    return HotSpotSpec(count or 0, d, points, tuple(group or ()),
+                       () if coupled else tuple(holes))
+
+
+def _check_hot_spots(fe, spec) -> None:
+    """User points on the part and groups that exist, before the transient runs: the
+    selection of :func:`~shearer.fe.hot_spots.select_hot_spots` on the rule points."""
+    import numpy as np
+    from skfem import Basis, ElementTetP1
+
+    from ..fe.hot_spots import HotSpotSpec, select_hot_spots
+
+    basis = Basis(fe.basis.mesh, ElementTetP1(), intorder=2)  # the StressEvaluator's rule
+    points = basis.mapping.F(basis.X)
+    for key, given in (("--hot-spot-point", {"points": spec.points}),
+                       ("--hot-spot-group", {"groups": spec.groups})):
+        if not any(given.values()):
+            continue
+        try:
+            select_hot_spots(fe.mesh, np.zeros(points.shape[1:]), points,
+                             HotSpotSpec(0, **given))
+        except ConfigError as exc:
+            name = (exc.key or "").removeprefix("hot_spots.points.")
+            raise _cli_error(f"{name}: {exc.reason}" if exc.key != name else exc.reason,
+                             key) from None
+
+
+def _hot_spot_dataset(res, attrs: dict):
+    """hot_spots.nc: the hot-spot outputs of a cugh run (:func:`shearer.cugh.outputs.
+    hot_spot_outputs`: the same names, dims, units and long names) over this transient's
+    time."""
+    import xarray as xr
+
+    from ..cugh.outputs import hot_spot_outputs
+    from ..fe.transient import DIRECTIONS
+
+    outs = hot_spot_outputs(res.hot_spots, list(DIRECTIONS))
+    coords = {"time": ("time", res.data["time"].to_numpy(), {"units": "s",
+                                                               "long_name": "time"})}
+    for o in outs:
+        coords.update({d: (d, list(v)) for d, v in o.coords.items()})
+    data = {o.name: (o.dims, o.data, {"units": o.units, "long_name": o.long_name})
+            for o in outs}
+    data["hot_spot_kind"] = (("hot_spot",), list(res.hot_spots.spots.kind),
+                             {"units": "", "long_name": "peak (highest von Mises), point "
+                              "or group"})
+    return xr.Dataset(data, coords=coords, attrs=attrs)
+
+
+def _hot_spot_attrs(loads, forces, housing, run, modes, damping, static, spec,
+                    steady_start) -> dict:
+    """What hot_spots.nc says of its run: the attributes ``shearer fatigue`` reads
+    (``model``, ``steady_start_s``, ``dt_s``, ``duration_s``) and how to rerun it."""
+    import datetime as dt
+
+    import numpy as np
+
+    from .. import __version__
+
+    return {"software": f"shearer-dynamics {__version__}",
+            "created": dt.datetime.now(dt.UTC).isoformat(timespec="seconds"),
+            "kind": FE_TRANSIENT_MODEL, "model": FE_TRANSIENT_MODEL, "preset": "",
+            "command": "shearer fe transient",
+            "dt_s": loads.dt, "duration_s": float(loads.t[-1] - loads.t[0]),
+            "steady_start_s": float(steady_start),
+            "loads": "demo" if forces is None else str(forces),
+            "housing": "built-in" if housing is None else str(housing),
+            "elements": run.fe.mesh.n_elements, "order": run.fe.order,
+            "modes": int(modes.frequencies.size), "damping_ratio": damping,
+            "static_correction": int(static), "hot_spot_count": spec.count,
+            "hot_spot_min_distance_m": float(
+                spec.min_distance if spec.min_distance is not None else  # the default:
+                0.1 * np.linalg.norm(np.ptp(run.fe.mesh.points, axis=0))),
+            "hot_spot_excluded_groups": ",".join(spec.exclude)}
+
+
+def _write_hot_spots(folder: Path, res, steady_start: float, attrs: dict) -> dict:
+    """hot_spots.nc and hot_spots.csv; the table printed; summary entries returned."""
+    from ..cugh.figures import hot_spot_table
+    from ..results import write_csv, write_dataset
+
+    ds = _hot_spot_dataset(res, attrs)
+    write_dataset(ds, folder / "hot_spots.nc")
+    table = hot_spot_table(ds, steady_start)
+    table.insert(1, "kind", list(res.hot_spots.spots.kind))
+    write_csv(table, folder / "hot_spots.csv")
+    say(f"hot spots (from t = {steady_start:g} s; critical-plane normal stress, "
+        "hot_spots.nc):")
+    say(f"  {'hot spot':<14} {'kind':<6} {'x, y, z (m)':<22} {'max vM MPa':>10} "
+        f"{'range MPa':>10} {'peak t (s)':>10}")
+    for r in table.itertuples():
+        xyz = f"{r.x_m:.3f}, {r.y_m:.3f}, {r.z_m:.3f}"
+        say(f"  {r.hot_spot:<14} {r.kind:<6} {xyz:<22} {r.max_von_mises_MPa:10.3f} "
+            f"{r.normal_stress_range_MPa:10.3f} {r.peak_time_s:10.4f}")
+    return {"hot_spots": table.to_dict("records"), "hot_spots_file": "hot_spots.nc",
+            "steady_start_s": steady_start}
+
+
 @fe_app.command("transient")
 @handles_errors
 def transient_cmd(
@@ -201,10 +364,31 @@ def transient_cmd(
                    "pivot; repeatable)")] = None,
     static: Annotated[bool, typer.Option("--static/--no-static", help="static correction "
                       "at the loaded holes (needs a housing without rigid-body modes)")] = True,
+    hot_spots: Annotated[int | None, typer.Option(
+        "--hot-spots", metavar="K", help="follow the stress history at the K places of "
+        "highest von Mises stress (peak1 ... peakK, spread apart): hot_spots.nc and "
+        "hot_spots.csv, for `shearer fatigue`")] = None,
+    hot_spot_distance: Annotated[str | None, typer.Option(
+        "--hot-spot-distance", help="least distance between two peaks, with its unit "
+        "('0.2 m'; default a tenth of the housing's bounding-box diagonal)")] = None,
+    hot_spot_point: Annotated[list[str] | None, typer.Option(
+        "--hot-spot-point", metavar="[NAME=]X,Y,Z", help="also follow the point of the "
+        "housing nearest to x,y,z (m, housing frame, or each with a unit; repeatable)")] = None,
+    hot_spot_group: Annotated[list[str] | None, typer.Option(
+        "--hot-spot-group", help="also follow the highest point of the elements touching "
+        "a node group (a hole, or a selector such as 'x<0.2'; repeatable)")] = None,
+    hot_spot_coupled: Annotated[bool, typer.Option(
+        "--hot-spot-coupled", help="let peaks sit on the rigidly coupled holes (default: "
+        "excluded, their rims are an artefact of the rigid coupling)")] = False,
+    steady_start: Annotated[float, typer.Option(
+        "--steady-start", help="hot spots: the start of the window `shearer fatigue` "
+        "counts and hot_spots.csv sums up, s (default 0: the whole history)")] = 0.0,
 ) -> None:
     """Modal transient of the built-in housing (pinned at the hinges): sensors.nc
     (displacement, acceleration at the sensors), psd.csv, peak.vtu (deformation and von
-    Mises stress at the instant of the largest stress), summary.json."""
+    Mises stress at the instant of the largest stress), summary.json; with --hot-spots
+    (or --hot-spot-point, --hot-spot-group) the stress histories of the hot spots,
+    hot_spots.nc and hot_spots.csv (`shearer fatigue DIR --parts FILE` counts them)."""
     import numpy as np
     import pandas as pd
 
@@ -214,15 +398,27 @@ def transient_cmd(
     if not 0 <= damping < 1:
         raise ConfigError(f"must lie in [0, 1) (got {damping})", file="command line",
                           key="--damping")
-    folder = _out(out, "fe-transient")
+    spec_args = (hot_spots, hot_spot_distance, hot_spot_point, hot_spot_group,
+                 hot_spot_coupled)
+    if _hot_spot_spec(*spec_args, ()) is None and steady_start:
+        raise _cli_error("goes with the hot spots (--hot-spots K or a point or group)",
+                         "--steady-start")
     loads = _read_forces(forces) if forces else demo_loads(duration, dt)
+    if not loads.t[0] <= steady_start < loads.t[-1]:
+        raise _cli_error(f"must lie in [{loads.t[0]:g}, {loads.t[-1]:g}) s, the loads' "
+                         f"time (got {steady_start:g})", "--steady-start")
+    folder = _out(out, "fe-transient")
     from ..fe.couplings import parse_fix
 
     fixes = [parse_fix(f) for f in fix] if fix else None
     run = prepare(housing, size=size, order=order, fix=fixes)
+    hs_spec = _hot_spot_spec(*spec_args, tuple(run.housing.holes))
+    if hs_spec is not None:
+        _check_hot_spots(run.fe, hs_spec)
     modes = run.modes(n_modes, factoriser)
     res = modal_transient(run.red, modes, loads, sensors=run.sensor_nodes(),
-                          damping_ratio=damping, factoriser=factoriser, static=static)
+                          damping_ratio=damping, factoriser=factoriser, static=static,
+                          hot_spots=hs_spec)
     res.data.to_netcdf(folder / "sensors.nc", engine="h5netcdf")
     from ..fe.export import write_peak_vtu
 
@@ -238,6 +434,9 @@ def transient_cmd(
                                "damping_ratio": damping,
                                "frequencies_hz": modes.frequencies.tolist(),
                                "loads": "demo" if forces is None else str(forces)}
+    if hs_spec is not None:
+        summary |= _write_hot_spots(folder, res, steady_start, _hot_spot_attrs(
+            loads, forces, housing, run, modes, damping, static, hs_spec, steady_start))
     _write_json(folder / "summary.json", summary)
     vm, at = res.max_von_mises, np.round(res.max_von_mises_at, 3)
     say(f"max von Mises {vm / 1e6:.1f} MPa at {at.tolist()} m, t = "

@@ -3,25 +3,44 @@
 The toolkit's own figures are :class:`matplotlib.figure.Figure` objects drawn by the Agg
 renderer straight to PNG, without pyplot: no backend is chosen, no GUI is touched, and
 matplotlib is imported only by the commands that draw (a run with ``--no-plots`` never
-imports it). Long records are drawn as their min-max envelope (:func:`envelope`), so a
-trace of 200,000 steps costs what one of 4,000 points does and keeps every peak.
+imports it). Long records are drawn as their min-max envelope (:func:`envelope`,
+:func:`envelopes` for the columns of a matrix at once), so a trace of 200,000 steps costs
+what one of a few thousand points does and keeps every peak; :func:`pixel_buckets` sizes
+the envelope to the pixel columns of the panel it is drawn in (two points a column: what
+the screen can show). PNG files are written with zlib level :data:`PNG_COMPRESS_LEVEL`
+(1: about twice as fast to encode as PIL's default 6, files about 15 % larger).
 """
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import numpy as np
 
 #: default number of envelope buckets of a time trace (two points each)
 TRACE_BUCKETS = 2000
+#: zlib level of the PNG files (0-9; speed over size)
+PNG_COMPRESS_LEVEL = 1
 
 
 def figure(figsize):
-    """A new Figure that belongs to no pyplot state (nothing to close, no backend)."""
+    """A new Figure that belongs to no pyplot state (nothing to close, no backend), on an
+    Agg canvas."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
-    return Figure(figsize=figsize)
+    fig = Figure(figsize=figsize)
+    FigureCanvasAgg(fig)
+    return fig
+
+
+def pixel_buckets(ax, dpi: float | None = None) -> int:
+    """Envelope buckets for a trace drawn across ``ax``: its width in pixels at ``dpi``
+    (default: the figure's), at least 1."""
+    fig = ax.figure
+    width = ax.get_position().width * fig.get_figwidth() * (dpi or fig.dpi)
+    return max(1, int(math.ceil(width)))
 
 
 def envelope(t: np.ndarray, y: np.ndarray, buckets: int = TRACE_BUCKETS):
@@ -48,9 +67,37 @@ def envelope(t: np.ndarray, y: np.ndarray, buckets: int = TRACE_BUCKETS):
     return t[idx], y[idx]
 
 
+def envelopes(t: np.ndarray, Y: np.ndarray, buckets: int = TRACE_BUCKETS):
+    """:func:`envelope` of every column of ``Y`` (samples x columns) in one pass over the
+    matrix: a list of ``(t, y)``, one per column, equal to ``envelope(t, Y[:, j],
+    buckets)``."""
+    t = np.asarray(t)
+    Y = np.asarray(Y)
+    n, k = Y.shape
+    if buckets < 1 or n <= 2 * buckets:
+        return [(t, Y[:, j]) for j in range(k)]
+    size = n // buckets
+    whole = size * buckets
+    runs = Y[:whole].reshape(buckets, size, k)
+    lo = runs.argmin(axis=1)  # (buckets, k)
+    hi = runs.argmax(axis=1)
+    base = (np.arange(buckets) * size)[:, None]
+    idx = np.empty((buckets, 2, k), dtype=np.intp)
+    idx[:, 0] = np.minimum(lo, hi) + base
+    idx[:, 1] = np.maximum(lo, hi) + base
+    idx = np.concatenate([idx.reshape(2 * buckets, k),
+                          np.broadcast_to(np.arange(whole, n)[:, None], (n - whole, k))])
+    cols = np.arange(k)
+    return [(t[idx[:, j]], Y[idx[:, j], cols[j]]) for j in range(k)]
+
+
 def save_figure(fig, path, dpi: int = 100) -> Path:
-    """Write ``fig`` to ``path`` and release it (a pyplot figure is closed); the path."""
-    fig.savefig(path, dpi=dpi)
+    """Write ``fig`` to ``path`` and release it (a pyplot figure is closed); the path.
+    A PNG is written with zlib level :data:`PNG_COMPRESS_LEVEL`."""
+    kw = {}
+    if str(path).lower().endswith(".png"):
+        kw["pil_kwargs"] = {"compress_level": PNG_COMPRESS_LEVEL}
+    fig.savefig(path, dpi=dpi, **kw)
     manager = getattr(fig.canvas, "manager", None)
     if manager is not None:  # made by pyplot: let it forget the figure
         import matplotlib.pyplot as plt

@@ -3,9 +3,12 @@ displacements and accelerations of every DOF (000 Fig. 6-7, 001 Fig. 5-6 for the
 models) and the acceleration spectra of the model's chosen DOFs (000 Fig. 8).
 
 Drawn for speed (a 13-DOF run's three figures in well under a second): Figure objects
-without pyplot, each trace as its min-max envelope (:func:`shearer.plots.envelope`),
+on the Agg canvas without pyplot, each trace as its min-max envelope at the pixel
+resolution of its panel (:func:`shearer.plots.envelopes`, :func:`shearer.plots.pixel_buckets`:
+two points per pixel column, every peak kept; all DOFs in one pass over the matrix),
 fixed margins in inches instead of ``tight_layout`` (which lays every tick label out
-twice) and titles at a fixed height (no search for overlapping tick labels)."""
+twice), titles at a fixed height (no search for overlapping tick labels) and PNG files
+at zlib level 1 (:data:`shearer.plots.PNG_COMPRESS_LEVEL`)."""
 
 from __future__ import annotations
 
@@ -15,7 +18,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from . import envelope, figure, save_figure
+from . import envelopes, figure, pixel_buckets, save_figure
 
 _WHAT = {"displacement": "", "velocity": "/s", "acceleration": "/s^2"}
 
@@ -34,8 +37,8 @@ def fixed_margins(fig, left=0.7, right=0.2, bottom=0.5, top=0.3, wspace=0.75,
 
 def time_figure(ds: xr.Dataset, var: str = "displacement", dofs=None, title: str = "",
                 fig=None):
-    """One panel per DOF of ``var`` against time (each trace its min-max envelope of
-    about 4000 points)."""
+    """One panel per DOF of ``var`` against time (each trace its min-max envelope at the
+    panel's pixel resolution)."""
     dofs = list(ds.dof.values) if dofs is None else list(dofs)
     ncol = 1 if len(dofs) == 1 else (2 if len(dofs) <= 4 else 3)
     nrow = math.ceil(len(dofs) / ncol)
@@ -44,18 +47,22 @@ def time_figure(ds: xr.Dataset, var: str = "displacement", dofs=None, title: str
     fixed_margins(fig, top=0.75 if title else 0.35, nrow=nrow, ncol=ncol)
     axes = fig.subplots(nrow, ncol, sharex=True, squeeze=False)
     t = ds.time.values
-    da = ds[var].transpose("time", "dof")
     names = [str(d) for d in ds.dof.values]
     units = [str(u) for u in ds.unit.values] if "unit" in ds.coords else [""] * len(names)
-    for ax, d in zip(axes.flat, dofs, strict=False):
-        j = names.index(str(d))
-        ax.plot(*envelope(t, da.values[:, j]), lw=0.6)
+    cols = [names.index(str(d)) for d in dofs]
+    values = ds[var].transpose("time", "dof").values
+    traces = envelopes(t, values[:, cols] if cols != list(range(len(names))) else values,
+                       pixel_buckets(axes[0, 0]))
+    for ax, d, j, trace in zip(axes.flat, dofs, cols, traces, strict=False):
+        ax.plot(*trace, lw=0.6)
         label = f"{d} ({units[j]}{_WHAT.get(var, '')})" if units[j] else str(d)
         ax.set_title(label, fontsize=8, y=1.0)
         ax.grid(alpha=0.3)
     for ax in axes.flat[len(dofs):]:
         ax.axis("off")
-    for ax in axes[-1]:
+    for c in range(min(ncol, len(dofs))):  # the lowest panel of each column: time labels
+        ax = axes.flat[c + ncol * ((len(dofs) - 1 - c) // ncol)]
+        ax.xaxis.set_tick_params(labelbottom=True)
         ax.set_xlabel("time (s)")
     if title:
         fig.suptitle(title, fontsize=11)

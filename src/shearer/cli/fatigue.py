@@ -13,10 +13,48 @@ from ..errors import ConfigError
 from .app import app, handles_errors, out_console, print_paths, say
 
 
-def _parts_for(preset: str, parts: Path | None, mean_stress: str | None):
-    from ..fatigue.config import load_parts
+class _PartFiles:
+    """The part file of each analysed run: ``--parts``, else the shipped one of the run's
+    preset, else the shipped one for the run's model (``fatigue.config.choose_parts``),
+    made to fit the run's hot spots (``fit_hot_spots``). Which file and why, and every
+    note of the fitting, are printed once."""
 
-    return load_parts(parts, preset=preset)
+    def __init__(self, parts: Path | None):
+        self.parts = parts
+        self.cache: dict = {}
+        self.said: set = set()
+        self.first = None  # (LoadedConfig, reason) of the first run, for the report
+
+    def _say(self, *parts) -> None:
+        line = "".join(p if isinstance(p, str) else p[0] for p in parts)
+        if line not in self.said:
+            self.said.add(line)
+            say(*parts)
+
+    def load(self, preset: str, model: str):
+        from ..fatigue.config import load_parts_why
+
+        key = (preset, model)
+        if key not in self.cache:
+            self.cache[key] = load_parts_why(self.parts, preset=preset, model=model)
+        loaded, why = self.cache[key]
+        self._say(("parts:", "bold"), f" {loaded.origin} ({why})")
+        if self.first is None:
+            self.first = (loaded, why)
+        return loaded, why
+
+    def for_run(self, ds):
+        """The fitted part file (``LoadedConfig``) for the run ``ds``."""
+        from ..fatigue.config import fit_hot_spots
+
+        model = str(ds.attrs.get("model", ""))
+        if not model and ds.attrs.get("kind") == "record":
+            model = "record"
+        loaded, why = self.load(str(ds.attrs.get("preset", "")), model)
+        fitted, notes = fit_hot_spots(loaded, ds, given=self.parts is not None)
+        for n in notes:
+            self._say(("note:", "yellow"), f" {n}")
+        return fitted
 
 
 def _print(table, cols) -> None:
@@ -39,7 +77,7 @@ def fatigue(
     out: Annotated[Path | None, typer.Option("--out", help="output folder")] = None,
     parts: Annotated[Path | None, typer.Option(
         "--parts", help="part file (TOML, its fatigue section; default: the shipped "
-                        "one of the run's preset)")] = None,
+                        "one of the run's preset, else the one for the run's model)")] = None,
     duty: Annotated[Path | None, typer.Option(
         "--duty", help="duty cycle: conditions with shares of the cutting time (TOML)")] = None,
     mean_stress: Annotated[str | None, typer.Option(
@@ -57,14 +95,20 @@ def fatigue(
     if mean_stress is not None and mean_stress not in ("goodman", "walker", "none"):
         raise ConfigError(f"must be goodman, walker or none (got {mean_stress!r})",
                           file="command line", key="--mean-stress")
+    from ..fatigue.sources import run_file
     from ..fatigue.study import store_path
     from ..results import prepare_output
 
     folder = Path(folder)
     store = store_path(folder)
-    if store is None and not (folder / "result.nc").is_file():
-        raise ConfigError("neither a run folder (result.nc) nor a study folder "
-                          "(study.zarr)", file=str(folder))
+    if store is None and run_file(folder) is None:
+        from ..fatigue.sources import FE_SENSORS_FILE, check_run_folder
+
+        if (folder / FE_SENSORS_FILE).is_file():
+            check_run_folder(folder)  # says what an fe transient folder lacks
+        raise ConfigError("neither a run folder (result.nc, or hot_spots.nc of `shearer fe "
+                          "transient --hot-spots K`) nor a study folder (study.zarr)",
+                          file=str(folder))
     src = (store.parent if store is not None and store.name == "study.zarr" else
            store or folder).resolve()
     dest = Path(out).resolve()
@@ -90,12 +134,14 @@ def _analyse(out, fold, folder, store, parts, duty, conds, mean_stress, no_plots
     from ..results import write_csv
 
     results, params, extra = [], [], {}
+    files = _PartFiles(parts)
     if store is None:
-        results, loaded = _one_run(folder, parts, mean_stress)
+        results = _one_run(folder, files, mean_stress)
     else:
-        results, loaded, params = _study(store, parts, mean_stress)
+        results, params = _study(store, files, mean_stress)
+    loaded, why = files.first
     if conds is not None:
-        extra = _duty_runs(conds, duty, store is not None, parts, mean_stress, loaded)
+        extra = _duty_runs(conds, duty, store is not None, files, mean_stress)
     if store is None:  # the analysed run named by a condition too: one row, not two
         extra = {i: (results[0] if _same(folder, conds[i], duty) else r)
                  for i, r in extra.items()}
@@ -124,7 +170,8 @@ def _analyse(out, fold, folder, store, parts, duty, conds, mean_stress, no_plots
         duty_df = _combine(conds, results, extra, params)
         written["duty"] = write_csv(duty_df, out / "duty_cycle.csv")
     written["report"] = report.write_section(
-        out, table, source=str(folder), parts_origin=loaded.origin, params=params,
+        out, table, source=str(folder), parts_origin=f"{loaded.origin} ({why})",
+        params=params,
         duty=duty_df, figures=figures)
     fold.finish([*written.values(), *mats, *figures])
     _print(table, ["run", "part", "cycles", "max_range_MPa", "damage", "life_h"])
@@ -152,22 +199,22 @@ def pd_numeric(s) -> bool:
     return bool(pd.api.types.is_numeric_dtype(s))
 
 
-def _one_run(folder: Path, parts, mean_stress, name: str | None = None):
+def _one_run(folder: Path, files: _PartFiles, mean_stress, name: str | None = None):
     from ..fatigue.analysis import run_fatigue
     from ..fatigue.sources import open_run
 
     ds = open_run(folder)
-    loaded = _parts_for(str(ds.attrs.get("preset", "")), parts, mean_stress)
+    loaded = files.for_run(ds)
     return [run_fatigue(ds, loaded.settings, name or folder.name, loaded.origin,
-                        mean_stress)], loaded
+                        mean_stress)]
 
 
-def _study(store: Path, parts, mean_stress):
+def _study(store: Path, files: _PartFiles, mean_stress):
     from ..fatigue.analysis import run_fatigue
     from ..fatigue.study import done_runs, rerun
 
     d, runs = done_runs(store)
-    loaded = _parts_for(d.preset, parts, mean_stress)
+    files.load(d.preset or "", d.model)  # no part file: refused before any run is redone
     params = list(d.param_names)
     results = []
     say(f"computing the {len(runs)} done runs of the study again (a store keeps no forces)")
@@ -179,25 +226,26 @@ def _study(store: Path, parts, mean_stress):
             say(("warning:", "yellow"), f" run {label}: computed again, its statistics differ "
                 "from those the study stored (the code or data changed since): the damage "
                 "is of today's model")
+        loaded = files.for_run(ds)
         res = run_fatigue(ds, loaded.settings, label, loaded.origin, mean_stress)
         cond = {**res.condition, **r.params, "reproduced": same}
         results.append(type(res)(res.source, res.model, cond, res.parts))
-    return results, loaded, params
+    return results, params
 
 
-def _duty_runs(conds, duty, is_study, parts, mean_stress, loaded) -> dict:
+def _duty_runs(conds, duty, is_study, files, mean_stress) -> dict:
     """Results of the conditions that name a run folder."""
     from ..fatigue.duty_file import resolve_run
+    from ..fatigue.sources import run_file
 
     out = {}
     for i, c in enumerate(conds):
         if c.run:
             folder = resolve_run(c, duty)
-            if not (folder / "result.nc").is_file():
+            if run_file(folder) is None:
                 raise ConfigError(f"no run (result.nc) in {folder}", file=str(duty),
                                   key=f"condition[{i}].run")
-            res, _ = _one_run(folder, parts, mean_stress, name=c.name or folder.name)
-            out[i] = res[0]
+            out[i] = _one_run(folder, files, mean_stress, name=c.name or folder.name)[0]
         elif not is_study:
             raise ConfigError("params picks a run of a study: analyse a study folder, or "
                               "give run = FOLDER", file=str(duty), key=f"condition[{i}]")

@@ -199,7 +199,7 @@ class FatigueFile(Section):
 def shipped_parts(preset: str) -> Path | None:
     """The shipped part file of a preset, None if there is none."""
     f = resources.files("shearer.fatigue") / "parts" / f"{preset}.toml"
-    return Path(str(f)) if f.is_file() else None
+    return Path(str(f)) if preset and f.is_file() else None
 
 
 def shipped_names() -> list[str]:
@@ -207,24 +207,164 @@ def shipped_names() -> list[str]:
     return sorted(e.name[:-5] for e in d.iterdir() if e.name.endswith(".toml"))
 
 
-def load_parts(path=None, *, preset: str | None = None):
+def _part_models(path: Path) -> set[str]:
+    """The ``model`` of every part of a shipped part file (read as plain TOML)."""
+    import tomllib
+
+    raw = tomllib.loads(path.read_text(encoding="utf-8"))
+    parts = raw.get("fatigue", {}).get("parts", {})
+    return {str(p.get("model", "")) for p in parts.values() if isinstance(p, dict)}
+
+
+def shipped_for_model(model: str) -> Path | None:
+    """The shipped part file whose parts are for runs of ``model`` (the fallback when the
+    run's preset has none: a run of a user file that names another preset, or none).
+    Several such files: the one named after the model, else a :class:`ConfigError`."""
+    if not model:
+        return None
+    hits = [f for f in map(shipped_parts, shipped_names()) if model in _part_models(f)]
+    named = [f for f in hits if f.stem == model]
+    if len(hits) > 1 and not named:
+        raise ConfigError(f"the shipped part files {', '.join(f.name for f in hits)} all "
+                          f"have parts for {model!r} runs: give --parts FILE",
+                          file="command line", key="--parts")
+    return (named or hits or [None])[0]
+
+
+def choose_parts(path=None, *, preset: str | None = None,
+                 model: str | None = None) -> tuple[Path | None, str]:
+    """Which part file a run is counted with, and why: ``path`` (``--parts``), else the
+    shipped file of the run's ``preset``, else the shipped file for the run's ``model``
+    (:func:`shipped_for_model`). Returns ``(file, reason)``; ``file`` is None for
+    ``path`` given (the caller holds it)."""
+    if path is not None:
+        return None, "given by --parts"
+    f = shipped_parts(preset or "")
+    if f is not None:
+        return f, f"the shipped part file of the run's preset {preset!r}"
+    g = shipped_for_model(model or "")
+    if g is not None:
+        why = (f"the run's preset {preset!r} has no shipped part file" if preset else
+               "the run names no preset")
+        return g, f"the shipped part file for {model!r} runs ({why})"
+    shipped = ", ".join(shipped_names())
+    if not preset:
+        raise ConfigError("the run names no preset (a record, an `fe transient` folder or "
+                          "a run of a user file)"
+                          + (f" and no shipped part file has parts for {model!r} runs"
+                             if model else "")
+                          + f": give --parts FILE (shipped part files: {shipped})",
+                          file="command line", key="--parts")
+    raise ConfigError(f"no shipped part file for the preset {preset!r}"
+                      + (f" nor for {model!r} runs" if model else "")
+                      + f" (shipped: {shipped}); give --parts FILE",
+                      file="command line", key="--parts")
+
+
+def load_parts(path=None, *, preset: str | None = None, model: str | None = None):
     """The validated part file (``LoadedConfig`` of :class:`FatigueFile`): ``path``, or
-    the shipped one of ``preset``."""
+    the shipped one of ``preset``, or of ``model`` (:func:`choose_parts`)."""
+    return load_parts_why(path, preset=preset, model=model)[0]
+
+
+def load_parts_why(path=None, *, preset: str | None = None, model: str | None = None):
+    """``(LoadedConfig, reason)``: :func:`load_parts` and why that file
+    (:func:`choose_parts`)."""
     from ..config.loader import ConfigText, load_config
 
-    over = None
-    if path is None:
-        f = shipped_parts(preset or "")
-        if f is None and not preset:
-            raise ConfigError("the run names no preset (a record, or a run of a user file): "
-                              "give --parts FILE (shipped part files: "
-                              f"{', '.join(shipped_names())})",
-                              file="command line", key="--parts")
-        if f is None:
-            raise ConfigError(f"no shipped part file for the preset {preset!r} (shipped: "
-                              f"{', '.join(shipped_names())}); give --parts FILE",
-                              file="command line", key="--parts")
-        return load_config(FatigueFile, path=ConfigText(f"fatigue/parts/{f.name}",
-                                                        f.read_text(encoding="utf-8")),
-                           overrides=over)
-    return load_config(FatigueFile, path=path, overrides=over)
+    f, why = choose_parts(path, preset=preset, model=model)
+    if f is None:
+        return load_config(FatigueFile, path=path), why
+    return load_config(FatigueFile, path=ConfigText(f"fatigue/parts/{f.name}",
+                                                    f.read_text(encoding="utf-8"))), why
+
+
+def _hot_spot_of(part, model: str) -> str | None:
+    """The hot spot a part reads (a ``stress`` part of ``model`` over a ``hot_spot_*``
+    variable with ``select.hot_spot``), None for any other part."""
+    src = part.source
+    if (part.kind == "stress" and part.model == model and src.variable.startswith("hot_spot")
+            and "hot_spot" in src.select):
+        return src.select["hot_spot"]
+    return None
+
+
+def fit_hot_spots(loaded, ds, *, given: bool = False):
+    """The part file made to fit the hot spots of the run ``ds`` (its ``hot_spot``
+    coordinate). Returns ``(LoadedConfig, notes)``.
+
+    * A hot spot of the run that no part reads gets a part generated from the file's
+      first hot-spot part (the template): the same kind, curve, detail category,
+      correction and strength, their provenance copied (the source says from which
+      part), named as the template with the spot's label (``housing_peak6``,
+      ``housing_bottom_mid``).
+    * A hot-spot part whose spot the run lacks (a run with fewer peaks than the file):
+      dropped from a shipped file; from a file the user gave (``given``) a
+      :class:`ConfigError` naming the part (it was asked for by name).
+
+    Files without hot-spot parts for the run's model, and runs without hot spots, are
+    returned unchanged."""
+    import dataclasses
+
+    if "hot_spot" not in ds.coords:
+        return loaded, []
+    model = str(ds.attrs.get("model", ""))
+    spots = [str(h) for h in ds["hot_spot"].to_numpy()]
+    fat = loaded.settings.fatigue
+    hot = {n: h for n, p in fat.parts.items() if (h := _hot_spot_of(p, model)) is not None}
+    if not hot:
+        return loaded, []
+    absent = [n for n, h in hot.items() if h not in spots]
+    if absent and given:
+        n = absent[0]
+        raise ConfigError(f"reads the hot spot {hot[n]!r}, which the run does not have (its "
+                          f"hot spots: {', '.join(spots)}): remove the part, or rerun with "
+                          "that hot spot", file=loaded.origin,
+                          key=f"fatigue.parts.{n}.source.select.hot_spot")
+    template = next(n for n, h in hot.items() if h in spots) if len(absent) < len(hot) \
+        else next(iter(hot))
+    tpart, tspot = fat.parts[template], hot[template]
+    prefix = template[:-len(tspot)] if template.endswith(tspot) else f"{template}_"
+    covered = set(hot.values())
+    parts = {n: p for n, p in fat.parts.items() if n not in absent}
+    params = {k: v for k, v in loaded.params.items()
+              if not any(k.startswith(f"fatigue.parts.{n}.") for n in absent)}
+    made = []
+    for spot in (h for h in spots if h not in covered):
+        name = f"{prefix}{spot}"
+        while name in parts:
+            name += "_"
+        src = tpart.source.model_copy(update={"select": {**tpart.source.select,
+                                                         "hot_spot": spot}})
+        parts[name] = tpart.model_copy(update={"source": src, "description": (
+            f"FE hot spot {spot} of the run, generated from {template} (same curve, "
+            "category and provenance)")})
+        head = f"fatigue.parts.{template}."
+        for k, v in loaded.params.items():
+            if k.startswith(head) and not k.startswith(f"{head}source."):
+                key = f"fatigue.parts.{name}.{k[len(head):]}"
+                params[key] = dataclasses.replace(
+                    v, key=key, source=f"{v.source} [copied from {template} for the "
+                    f"run's hot spot {spot}]")
+        made.append(name)
+    notes = []
+    if made:
+        notes.append(f"{loaded.origin} has no part for the run's hot spots "
+                     f"{', '.join(hot_spot for hot_spot in spots if hot_spot not in covered)}"
+                     f": generated {', '.join(made)} from {template} (same curve, "
+                     f"category {_category(tpart)}, provenance)")
+    if absent:
+        notes.append(f"the run has no hot spot {', '.join(hot[n] for n in absent)}: "
+                     f"{', '.join(absent)} of {loaded.origin} left out")
+    if not notes:
+        return loaded, []
+    settings = loaded.settings.model_copy(update={"fatigue": fat.model_copy(
+        update={"parts": parts})})
+    return dataclasses.replace(loaded, settings=settings, params=params), notes
+
+
+def _category(part) -> str:
+    sn = part.sn
+    if getattr(sn, "category", None):
+        return f"{sn.curve} {sn.category / 1e6:g} MPa"
+    return sn.curve

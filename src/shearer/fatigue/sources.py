@@ -1,4 +1,5 @@
-"""Force and stress histories of a stored run (``result.nc``) for the parts of a part file.
+"""Force and stress histories of a stored run (``result.nc``, or the ``hot_spots.nc`` of a
+``shearer fe transient`` folder) for the parts of a part file.
 
 A part names a variable of the run (``tie_rod_force (rod_span, time)``, ``pin_force (pin,
 time)``, ``mesh_force (mesh, time)``, a hot-spot stress) with a selection of its other
@@ -25,18 +26,43 @@ ELEMENT_LISTS = {
     "vertical-pitch": "shearer.models.vertical_pitch.elements:elements",
 }
 RESULT_FILE = "result.nc"
+#: the hot-spot histories of a ``shearer fe transient`` folder (its sensors in FE_SENSORS_FILE)
+FE_HOT_SPOT_FILE = "hot_spots.nc"
+FE_SENSORS_FILE = "sensors.nc"
+
+
+def run_file(folder) -> Path | None:
+    """The file a run folder's histories are read from: ``result.nc`` of a ``shearer
+    run`` (or of a record), else ``hot_spots.nc`` of a ``shearer fe transient --hot-spots
+    K`` (its attrs name the model ``fe-transient`` and the steady start); None if neither."""
+    folder = Path(folder)
+    for name in (RESULT_FILE, FE_HOT_SPOT_FILE):
+        if (folder / name).is_file():
+            return folder / name
+    return None
+
+
+def check_run_folder(folder) -> Path:
+    """:func:`run_file`, or a :class:`ConfigError` that says what the folder lacks."""
+    path = run_file(folder)
+    if path is not None:
+        return path
+    if (Path(folder) / FE_SENSORS_FILE).is_file():
+        raise ConfigError(f"a `shearer fe transient` folder without hot spots (no "
+                          f"{FE_HOT_SPOT_FILE}): run it again with --hot-spots K (or "
+                          "--hot-spot-point X,Y,Z) for stress histories to count",
+                          file=str(folder))
+    raise ConfigError(f"no {RESULT_FILE} here: give the folder of a `shearer run` (or a "
+                      f"study folder with study.zarr, or a `shearer fe transient "
+                      f"--hot-spots K` folder with {FE_HOT_SPOT_FILE})", file=str(folder))
 
 
 def open_run(folder) -> object:
-    """The run's Dataset (loaded, file closed); :class:`ConfigError` for a folder that
-    holds no run."""
+    """The run's Dataset (loaded, file closed) of :func:`run_file`; :class:`ConfigError`
+    for a folder that holds no run."""
     import xarray as xr
 
-    folder = Path(folder)
-    path = folder / RESULT_FILE
-    if not path.is_file():
-        raise ConfigError(f"no {RESULT_FILE} here: give the folder of a `shearer run` (or "
-                          "a study folder with study.zarr)", file=str(folder))
+    path = check_run_folder(folder)
     try:
         with xr.open_dataset(path, engine="h5netcdf") as ds:
             return ds.load()

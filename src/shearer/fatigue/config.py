@@ -244,9 +244,9 @@ def choose_parts(path=None, *, preset: str | None = None,
         return f, f"the shipped part file of the run's preset {preset!r}"
     g = shipped_for_model(model or "")
     if g is not None:
-        why = (f"the run's preset {preset!r} has no shipped part file" if preset else
+        why = (f"the run's preset {preset!r} has none" if preset else
                "the run names no preset")
-        return g, f"the shipped part file for {model!r} runs ({why})"
+        return g, f"the shipped part file for {model!r} runs: {why}"
     shipped = ", ".join(shipped_names())
     if not preset:
         raise ConfigError("the run names no preset (a record, an `fe transient` folder or "
@@ -341,7 +341,8 @@ def fit_hot_spots(loaded, ds, *, given: bool = False):
             "category and provenance)")})
         head = f"fatigue.parts.{template}."
         for k, v in loaded.params.items():
-            if k.startswith(head) and not k.startswith(f"{head}source."):
+            if k.startswith(head) and not k.startswith((f"{head}source.",
+                                                         f"{head}description")):
                 key = f"fatigue.parts.{name}.{k[len(head):]}"
                 params[key] = dataclasses.replace(
                     v, key=key, source=f"{v.source} [copied from {template} for the "

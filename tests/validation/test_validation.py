@@ -223,3 +223,29 @@ def test_validate_bad_config_exits_2(tmp_path):
     bad.write_text('[preset]\nextends = "mg500-1130wd"\n[pickz]\nx = 1\n')
     r = _cli("--cases", str(good), "--config", str(bad))
     assert r.returncode == 2 and "bad.toml" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_validate_seeds_is_the_seed_mean(tmp_path):
+    """``--seeds N``: a machine-model statistic is the mean over the load seeds
+    stochastic.seed .. + N - 1 of the single-seed values; the drum loads are unchanged."""
+    from shearer.models.pipeline import run_model
+    from shearer.models.registry import get_model
+    from shearer.validation.ours import BASE
+
+    rows = [_row("load"), _row("walk-rms", "1", "1.0", "rel", "traction-swing", "x4:acc_rms")]
+    rows[1][4] = "m/s^2"
+    cases = read_cases([_write(tmp_path / "c.csv", rows)])
+    two = run_validation(cases, duration=2.0, seeds=2)
+    one = run_validation(cases, duration=2.0)
+    m = get_model("traction-swing")
+    per_seed = []
+    for seed in (0, 1):
+        s = run_model(m, m.load(None, None, {**BASE, **m.duration_overrides(2.0),
+                                             "stochastic.seed": seed})).summary
+        per_seed.append(float(s[s.dof == "x4"].acc_rms.iloc[0]))
+    assert one.ours.iloc[1] == pytest.approx(per_seed[0])
+    assert two.ours.iloc[1] == pytest.approx(sum(per_seed) / 2)
+    assert per_seed[0] != pytest.approx(per_seed[1], rel=1e-6)  # the seeds differ
+    assert two.ours.iloc[0] == one.ours.iloc[0]
+    r = _cli("--cases", str(tmp_path / "c.csv"), "--seeds", "0")
+    assert r.returncode == 2 and "--seeds" in r.stderr and "Traceback" not in r.stderr

@@ -41,6 +41,9 @@ def validate_cmd(
         "--config", help="configuration file (TOML, usually extending mg500-1130wd, e.g. "
                          "a calibrated.toml) for the drum loads and the machine models "
                          "instead of the preset; the other models keep theirs")] = None,
+    seeds: Annotated[int, typer.Option(
+        "--seeds", help="machine models: the mean of every statistic over this many load "
+                        "seeds (the configured seed and the next ones); default 1")] = 1,
 ):
     """Published numbers of the papers against ours; exits 0 when every case passes, 1
     otherwise."""
@@ -48,6 +51,8 @@ def validate_cmd(
 
     if duration is not None and not duration > 0:
         raise ConfigError(f"must be > 0 (got {duration})", file="command line", key="--duration")
+    if seeds < 1:
+        raise ConfigError(f"must be >= 1 (got {seeds})", file="command line", key="--seeds")
     if config is not None and not config.is_file():
         raise ConfigError("no such file", file=str(config), key="--config")
     table_in = read_cases(cases or None)
@@ -57,10 +62,11 @@ def validate_cmd(
         check_writable(out)
     res = run_validation(table_in, duration,
                          progress=lambda m: say(f"  running {m} ...", console=err_console),
-                         config=config)
+                         config=config, seeds=seeds)
     t = Table("case", "basis", "quantity", "published", "ours", "unit", "rel. err", "tol.", "",
               box=None, title="published against ours" + (
-                  f" (drum loads and machine models: {config})" if config else ""))
+                  f" (drum loads and machine models: {config})" if config else "") + (
+                  f" (machine models: mean of {seeds} load seeds)" if seeds > 1 else ""))
     for r in res.rename(columns={"pass": "pass_"}).itertuples():
         t.add_row(plain(r.case), plain(r.basis), plain(r.quantity), f"{r.published:.4g}",
                   f"{r.ours:.4g}", plain(r.unit), f"{100 * r.rel_error:+.1f} %",

@@ -57,13 +57,14 @@ def judge(published: float, ours: float, tolerance: float, check: str) -> tuple[
 
 
 def run_validation(cases: pd.DataFrame | None = None, duration: float | None = None,
-                   progress=None, config=None) -> pd.DataFrame:
+                   progress=None, config=None, seeds: int = 1) -> pd.DataFrame:
     """One row per case: the output columns plus unit, description, note and error.
     ``config``: a configuration file (path) for the drum loads and the models of the
     machine description instead of the ``mg500-1130wd`` preset
-    (:mod:`shearer.validation.ours`)."""
+    (:mod:`shearer.validation.ours`); ``seeds``: the machine models' statistics as the mean
+    over that many load seeds."""
     cases = read_cases() if cases is None else cases
-    outcomes = compute(cases, duration, progress, config)
+    outcomes = compute(cases, duration, progress, config, seeds)
     rows = []
     for r, o in zip(cases.itertuples(), outcomes, strict=True):
         ours, error = None, o.error

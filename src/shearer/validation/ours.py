@@ -22,6 +22,11 @@ default preset of the drum loads and of every model that reads the machine descr
 (a model with ``known_sections``: traction-swing, vertical-pitch); the other models (the
 002 cutting arm, cugh) keep their own presets. A file that does not fit a model is a
 ConfigError naming the file, the key and the reason.
+
+``seeds`` (``shearer validate --seeds N``): the models of the machine description run on
+N load seeds (``stochastic.seed`` of the configuration and the next N - 1) and every
+summary statistic is the mean over them -- the seed mean that ``shearer calibrate``
+fits (its objective averages over seeds); 1 (default): one run on the configured seed.
 """
 
 from __future__ import annotations
@@ -66,8 +71,8 @@ def _drum_loads(duration, config=None) -> Callable[[str], Outcome]:
     return get
 
 
-def _model_run(name: str, duration, variant: str = "",
-               config=None) -> Callable[[str], Outcome]:
+def _model_run(name: str, duration, variant: str = "", config=None,
+               seeds: int = 1) -> Callable[[str], Outcome]:
     """A model of the registry run once on its default preset (or, for a model of the
     machine description, on ``config``) at the base condition (where its configuration
     has the keys), in ``variant``: targets ``DOF:STAT`` of its summary."""
@@ -81,7 +86,14 @@ def _model_run(name: str, duration, variant: str = "",
     if model.known_sections:  # --duration: the machine models' runs (the others keep theirs)
         over.update(model.duration_overrides(duration))
     config = config if model.known_sections else None
-    summary = run_model(model, model.load(None, config, over)).summary
+    loaded = model.load(None, config, over)
+    summary = run_model(model, loaded).summary
+    if model.known_sections and seeds > 1:  # the seed mean of every statistic
+        start = int(loaded.settings.stochastic.seed)
+        runs = [summary] + [run_model(model, model.load(None, config, {
+            **over, "stochastic.seed": start + i})).summary for i in range(1, seeds)]
+        mean = pd.concat(runs).groupby("dof", sort=False).mean(numeric_only=True)
+        summary = mean.reset_index().merge(summary[["dof", "unit"]], on="dof")
 
     def get(target: str) -> Outcome:
         dof, stat = _split(target, 2)
@@ -105,22 +117,24 @@ def _split(target: str, n: int) -> list[str]:
     return parts
 
 
-def _runner(model: str, variant: str = "", config=None) -> Callable:
+def _runner(model: str, variant: str = "", config=None, seeds: int = 1) -> Callable:
     if model == "drum-loads":
         return lambda d: _drum_loads(d, config)
     if model == "cugh":  # 004 end to end: CONDITION:DOF:STAT (shearer.cugh.validation)
         from ..cugh.validation import runner
 
         return runner
-    return lambda d: _model_run(model, d, variant, config)
+    return lambda d: _model_run(model, d, variant, config, seeds)
 
 
 def compute(cases: pd.DataFrame, duration: float | None = None,
-            progress: Callable[[str], None] | None = None, config=None) -> list[Outcome]:
+            progress: Callable[[str], None] | None = None, config=None,
+            seeds: int = 1) -> list[Outcome]:
     """Our value for each case row (in row order). A model that fails to run (divergence,
     an error of the toolkit) gives every case of that model (and variant) an Outcome with
     the error. ``config``: a configuration file for the drum loads and the models of the
-    machine description (module docstring)."""
+    machine description; ``seeds``: the seed mean of their statistics over that many load
+    seeds (module docstring)."""
     getters: dict[tuple[str, str], Callable[[str], Outcome] | str] = {}
     out = []
     for r in cases.itertuples():
@@ -130,7 +144,7 @@ def compute(cases: pd.DataFrame, duration: float | None = None,
             if progress:
                 progress(r.model + (f" ({variant})" if variant else ""))
             try:
-                getters[key] = _runner(r.model, variant, config)(duration)
+                getters[key] = _runner(r.model, variant, config, seeds)(duration)
             except ConfigError:
                 raise
             except ShearerError as exc:

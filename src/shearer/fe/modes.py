@@ -208,13 +208,27 @@ def solve_modes(K: sp.spmatrix, M: sp.spmatrix, n: int = 30, shift_hz: float = 1
                 name = name if not use_block else f"{name} (arpack)"
             else:
                 w, v, info = out
+    if info.get("method") == "block":
+        v, w = _rayleigh_ritz(K, M, v)
+    else:
+        v /= np.sqrt(np.einsum("ij,ij->j", v, M @ v))
     order = np.argsort(w)
     w, v = w[order], v[:, order]
-    v /= np.sqrt(np.einsum("ij,ij->j", v, M @ v))
     t2 = time.perf_counter()
     rigid = w < RIGID_TOL * scale
     return Modes(w, v, rigid, name, {"factorisation_s": t1 - t0, "lanczos_s": t2 - t1}
                  | info)
+
+
+def _rayleigh_ritz(K, M, X):
+    """Rayleigh-Ritz of ``(K, M)`` on the span of ``X``: exactly M-orthonormal shapes and
+    ``omega^2`` to the square of their error (``sigma + 1/mu`` loses digits where ``mu``
+    spans many decades, as rigid against elastic modes of a free-free solid: ~1e7)."""
+    from scipy.linalg import eigh
+
+    Kx, Mx = X.T @ (K @ X), X.T @ (M @ X)
+    w, Y = eigh(0.5 * (Kx + Kx.T), 0.5 * (Mx + Mx.T))
+    return X @ Y, w
 
 
 def block_size(n: int) -> int:
@@ -293,19 +307,23 @@ def block_lanczos(factor, M: sp.spmatrix, n: int, sigma: float, b: int,
 
 
 def _orthonormal(Y, V):
-    """``(Q, C, R)`` with ``Y = V^T C + Q^T R`` (rows are vectors): classical
-    Gram-Schmidt against the orthonormal rows ``V``, twice, then ``Q`` orthonormal by
-    the eigen-decomposition of the Gram matrix (columns of a rank-deficient block
-    dropped)."""
+    """``(Q, C, R)`` with ``Y = C^T V + R^T Q`` (rows are vectors): classical
+    Gram-Schmidt against the orthonormal rows ``V``, twice, then ``Q`` orthonormal by a
+    Householder QR with column pivoting (stable where the block's vectors differ in size
+    by many orders, as after the rigid-body modes of a free-free solid; a Gram-matrix
+    factorisation would square that spread); a block vector whose pivot falls below
+    1e-13 of the largest is dependent and dropped."""
+    from scipy.linalg import qr
+
     C = np.zeros((V.shape[0], Y.shape[0]))
     for _ in range(2):
         if V.shape[0]:
             c = V @ Y.T
             Y -= c.T @ V
             C += c
-    d, U = np.linalg.eigh(Y @ Y.T)
-    keep = d > 1e-20 * max(float(d.max()), 1e-300)
-    s = np.sqrt(d[keep])
-    Q = (U[:, keep] / s).T @ Y
-    R = s[:, None] * U[:, keep].T
-    return Q, C, R
+    q, r, piv = qr(Y.T, mode="economic", pivoting=True)
+    d = np.abs(np.diag(r))
+    keep = d > 1e-13 * max(float(d[0]) if d.size else 0.0, 1e-300)
+    R = np.empty_like(r)
+    R[:, piv] = r  # Y^T = q r P^T
+    return np.ascontiguousarray(q[:, keep].T), C, R[keep]

@@ -215,10 +215,13 @@ def _run_command(model):
         one_source(kw["preset"], kw["config"])
         model.check_options(kw)
         loaded = model.load(kw["preset"], kw["config"], option_overrides(model, kw))
-        res, paths = run_and_write(model, kw["out"], loaded, plots=not kw["no_plots"],
-                                   report=kw["report"], overwrite=kw["overwrite"],
-                                   output_rate=kw["output_rate"],
-                                   compression=kw["compression"])
+        from ..plots import forked_figures
+
+        with forked_figures():  # a run's figures on two processes (shearer.plots)
+            res, paths = run_and_write(model, kw["out"], loaded, plots=not kw["no_plots"],
+                                       report=kw["report"], overwrite=kw["overwrite"],
+                                       output_rate=kw["output_rate"],
+                                       compression=kw["compression"])
         _print_summary(model, res.summary)
         say(("results:", "bold"))
         print_paths(paths)

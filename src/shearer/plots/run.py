@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from . import envelopes, figure, pixel_buckets, save_figure
+from . import draw_figures, envelopes, figure, pixel_buckets, save_figure
 
 _WHAT = {"displacement": "", "velocity": "/s", "acceleration": "/s^2"}
 
@@ -95,24 +95,30 @@ def spectrum_figure(ds: xr.Dataset, dof: str, var: str = "acceleration",
 
 def plot_run(ds: xr.Dataset, out: Path, steady_start: float, spectra=(),
              paper: str = "") -> dict[str, Path]:
-    """displacements.png, accelerations.png and spectra.png of a run."""
+    """displacements.png, accelerations.png and spectra.png of a run (inside
+    :func:`shearer.plots.forked_figures`, the displacements drawn by a second process)."""
     out = Path(out)
     cite = {"000": (" (000 Fig. 6)", " (000 Fig. 7)"),
             "001": (" (001 Fig. 5)", " (001 Fig. 6)")}.get(paper, ("", ""))
-    paths = {
-        "displacements": save_figure(time_figure(ds, "displacement",
-                                                 title="Vibration displacements" + cite[0]),
-                                     out / "displacements.png"),
-        "accelerations": save_figure(time_figure(ds, "acceleration",
-                                                 title="Vibration accelerations" + cite[1]),
-                                     out / "accelerations.png"),
-    }
     spectra = list(spectra)
-    if spectra:
+
+    def history(var: str, title: str, path: Path):
+        return lambda: save_figure(time_figure(ds, var, title=title), path)
+
+    def spectra_figure():
         fig = figure((6 * len(spectra), 3.8))
         fixed_margins(fig, left=0.9, bottom=0.55, top=0.35, wspace=1.0, ncol=len(spectra))
         for ax, d in zip(fig.subplots(1, len(spectra), squeeze=False)[0], spectra,
                          strict=True):
             spectrum_figure(ds, d, "acceleration", steady_start, ax=ax)
-        paths["spectra"] = save_figure(fig, out / "spectra.png")
-    return paths
+        save_figure(fig, out / "spectra.png")
+
+    jobs = [("displacements", out / "displacements.png",
+             history("displacement", "Vibration displacements" + cite[0],
+                     out / "displacements.png")),
+            ("accelerations", out / "accelerations.png",
+             history("acceleration", "Vibration accelerations" + cite[1],
+                     out / "accelerations.png"))]
+    if spectra:
+        jobs.append(("spectra", out / "spectra.png", spectra_figure))
+    return draw_figures(jobs)

@@ -65,7 +65,9 @@ def lazy_dask_check() -> bool:
     :class:`DaskArrayIfImported` instead, the same answer for every object (nothing is a
     dask array before dask.array is imported; after, the real check). Nothing is changed
     where dask.array is already imported, xarray has already asked, or its layout is not
-    the one known here. True when installed."""
+    the one known here. dask itself is not imported for this (its version is read from
+    its installed metadata when nobody has imported it: pint does today, in
+    ``shearer.config.units``). True when installed."""
     if "dask.array" in sys.modules:
         return False
     try:
@@ -77,13 +79,18 @@ def lazy_dask_check() -> bool:
         cache = pycompat._cached_duck_array_modules
         if "dask" in cache or find_spec("dask") is None:
             return False
-        import dask
+        dask = sys.modules.get("dask")
+        if dask is not None:
+            version = dask.__version__
+        else:
+            from importlib.metadata import version as installed_version
 
+            version = installed_version("dask")
         entry = object.__new__(pycompat.DuckArrayModule)
-        entry.module, entry.version = dask, Version(dask.__version__)
+        entry.module, entry.version = dask, Version(version)
         entry.type, entry.available = (DaskArrayIfImported,), True
     except (ImportError, AttributeError, TypeError, ValueError):  # pragma: no cover
-        return False
+        return False  # (importlib.metadata's PackageNotFoundError is an ImportError)
     cache["dask"] = entry
     return True
 

@@ -72,7 +72,8 @@ def _print(table, cols) -> None:
 @handles_errors
 def fatigue(
     folder: Annotated[Path, typer.Argument(metavar="RUN_OR_STUDY_DIR",
-                                           help="a run folder (result.nc) or a study "
+                                           help="a run folder (result.nc; or hot_spots.nc "
+                                                "of `shearer fe transient`) or a study "
                                                 "folder (study.zarr)")],
     out: Annotated[Path | None, typer.Option("--out", help="output folder")] = None,
     parts: Annotated[Path | None, typer.Option(
@@ -88,8 +89,9 @@ def fatigue(
         "--overwrite", help="replace the results of an earlier command in OUT")] = False,
 ):
     """Rainflow counting, S-N damage (Palmgren-Miner) and life in hours of cutting of the
-    tie rods, arm roots, pins and gear teeth: fatigue.csv, rainflow matrices, figures and
-    the report section fatigue.md."""
+    tie rods, arm roots, pins, gear teeth and the housing's FE hot spots (of a cugh run or
+    a `shearer fe transient --hot-spots K` folder): fatigue.csv, rainflow matrices,
+    figures and the report section fatigue.md."""
     if out is None:
         raise ConfigError("--out DIR is required", file="command line", key="--out")
     if mean_stress is not None and mean_stress not in ("goodman", "walker", "none"):

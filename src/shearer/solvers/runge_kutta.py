@@ -35,7 +35,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, types
 
-from .linalg import lu_factor, lu_solve
+from .linalg import dense_sub, linear_terms, linear_work, lu_factor, lu_solve, mass_solve
 from .signatures import (
     NO_REFCOUNT,
     ForceFn,
@@ -60,7 +60,8 @@ def _deriv(mode, rhs, Mlu, piv, lw, K, nl, force, p, t, y, out, F, f, Kt, Ct, tm
     """Right-hand side of the first- or second-order system (see module docstring).
 
     ``lw``: the constant C and K as compressed rows and the diagonal flag of the mass
-    factors (:func:`_linear_work`); ``K`` the dense stiffness (the start of a variable K).
+    factors (:func:`.linalg.linear_work`); ``K`` the dense stiffness (the start of a
+    variable K).
 
     ``vm``: None (constant M and K; numba compiles this case without the branches below)
     or the variable-matrix work tuple ``(var, mass, stiff, M0, Mw, pivw, Kw, cnt)`` of
@@ -82,8 +83,9 @@ def _deriv(mode, rhs, Mlu, piv, lw, K, nl, force, p, t, y, out, F, f, Kt, Ct, tm
     diag = lw[3]
     acc = out[n:]
     if vm is None:
-        _linear_terms(lw, q, v, F, f, out)
-        _mass_solve(Mlu, piv, diag, acc)
+        linear_terms(lw, q, v, F, f, out, diag)
+        if diag == 0:
+            lu_solve(Mlu, piv, acc)
     else:
         var, mass, stiff, M0, Mw, pivw, Kw, cnt = vm
         if var & 2:
@@ -99,9 +101,9 @@ def _deriv(mode, rhs, Mlu, piv, lw, K, nl, force, p, t, y, out, F, f, Kt, Ct, tm
                     for j in range(n):
                         Kw[i, j] = K[i, j]
                 stiff(t, p, Kw)
-            _dense_sub(Kw, q, acc)
+            dense_sub(Kw, q, acc)
         else:
-            _linear_terms(lw, q, v, F, f, out)
+            linear_terms(lw, q, v, F, f, out, 0)
         if var & 1:
             for i in range(n):
                 for j in range(n):
@@ -115,108 +117,7 @@ def _deriv(mode, rhs, Mlu, piv, lw, K, nl, force, p, t, y, out, F, f, Kt, Ct, tm
                     return
                 lu_solve(Mw, pivw, acc)
                 return
-        _mass_solve(Mlu, piv, diag, acc)
-
-
-@njit(cache=True, **NO_REFCOUNT)
-def _linear_terms(lw, q, v, F, f, out):  # pragma: no cover - compiled
-    """``out = [v, F - C v - f - K q]`` with the constant C and K in one pass over the
-    union of their patterns (``lw[4:8]``): the two sums kept apart, each over its own
-    nonzero entries in row order plus exact zeros, so the numbers are those of two
-    separate products."""
-    n = F.shape[0]
-    Up, Ui, Uc, Uk = lw[4], lw[5], lw[6], lw[7]
-    for i in range(n):
-        sc = 0.0
-        sk = 0.0
-        for r in range(Up[i], Up[i + 1]):
-            j = Ui[r]
-            sc += Uc[r] * v[j]
-            sk += Uk[r] * q[j]
-        out[i] = v[i]
-        out[n + i] = F[i] - sc - f[i]
-        out[n + i] -= sk
-
-
-@njit(cache=True, **NO_REFCOUNT)
-def _dense_sub(A, x, acc):  # pragma: no cover - compiled
-    """``acc -= A x`` over the nonzero entries in row order: the same sums as
-    :func:`_linear_terms` for the same matrix (a constant K given as a stiffness function
-    gives the constant path's numbers bit for bit)."""
-    for i in range(A.shape[0]):
-        s = 0.0
-        for j in range(A.shape[1]):
-            if A[i, j] != 0.0:
-                s += A[i, j] * x[j]
-        acc[i] -= s
-
-
-@njit(cache=True, **NO_REFCOUNT)
-def _mass_solve(Mlu, piv, diag, b):  # pragma: no cover - compiled
-    """Solve with the constant mass factors; a diagonal mass (``diag`` != 0) by the
-    divisions that :func:`.linalg.lu_solve` reduces to (the same numbers)."""
-    if diag != 0:
-        for i in range(b.shape[0]):
-            b[i] = b[i] / Mlu[i, i]
-    else:
-        lu_solve(Mlu, piv, b)
-
-
-@njit(cache=True)
-def _csr(A):  # pragma: no cover - compiled
-    """Compressed rows (ptr, idx, val) of the nonzero entries of ``A``."""
-    n = A.shape[0]
-    ptr = np.zeros(n + 1, dtype=np.int64)
-    for i in range(n):
-        c = 0
-        for j in range(A.shape[1]):
-            if A[i, j] != 0.0:
-                c += 1
-        ptr[i + 1] = ptr[i] + c
-    idx = np.zeros(ptr[n], dtype=np.int64)
-    val = np.zeros(ptr[n])
-    r = 0
-    for i in range(n):
-        for j in range(A.shape[1]):
-            if A[i, j] != 0.0:
-                idx[r] = j
-                val[r] = A[i, j]
-                r += 1
-    return ptr, idx, val
-
-
-@njit(cache=True)
-def _linear_work(mode, Mlu, piv, C, K):  # pragma: no cover - compiled
-    """``lw`` of :func:`_deriv`: C as compressed rows (beside a time-varying K), whether
-    the mass factors are diagonal (no pivoting, no off-diagonal entry), and the union of
-    the patterns of C and K with both values (:func:`_linear_terms`: the products skip the
-    zero entries; the chain model's are all zero, a gear train's meshes couple few
-    DOFs)."""
-    n = Mlu.shape[0]
-    diag = 1
-    for i in range(n):
-        if piv[i] != i:
-            diag = 0
-        for j in range(n):
-            if i != j and Mlu[i, j] != 0.0:
-                diag = 0
-    if mode != 1:
-        C = np.zeros((1, 1))
-        K = np.zeros((1, 1))
-    Cp, Ci, Cv = _csr(C)
-    both = np.zeros_like(C)
-    for i in range(C.shape[0]):
-        for j in range(C.shape[1]):
-            if C[i, j] != 0.0 or K[i, j] != 0.0:
-                both[i, j] = 1.0
-    Up, Ui, _ = _csr(both)
-    Uc = np.zeros(Ui.shape[0])
-    Uk = np.zeros(Ui.shape[0])
-    for i in range(C.shape[0]):
-        for r in range(Up[i], Up[i + 1]):
-            Uc[r] = C[i, Ui[r]]
-            Uk[r] = K[i, Ui[r]]
-    return Cp, Ci, Cv, diag, Up, Ui, Uc, Uk
+        mass_solve(Mlu, piv, diag, acc)
 
 
 @njit(cache=True)
@@ -263,7 +164,15 @@ def _variable_info(cnt, info, slot):
 
 @njit(cache=True, **NO_REFCOUNT)
 def _check(y, nq, max_abs):
-    """Return (code, index): 1 non-finite, 2 above bound, 0 fine."""
+    """Return (code, index): 1 non-finite, 2 above bound, 0 fine. A first pass counts
+    the entries that fail (vectorised, no early exit); only then are they looked up."""
+    bad = 0
+    for i in range(nq):
+        bad += not (abs(y[i]) <= max_abs)
+    for i in range(nq, y.shape[0]):
+        bad += not (abs(y[i]) < np.inf)
+    if bad == 0:
+        return 0, -1
     for i in range(y.shape[0]):
         if not np.isfinite(y[i]):
             return 1, i
@@ -298,13 +207,42 @@ def _store(T, Y, D, i, t, y, d):  # pragma: no cover - compiled
 
 @njit(cache=True, **NO_REFCOUNT)
 def _stage_state(A, i, y, k, h, ys):  # pragma: no cover - compiled
-    """``ys = y + h sum_l A[i, l] k[l]``: the state at stage ``i`` of a step ``h``."""
-    for j in range(y.shape[0]):
-        acc = y[j]
-        for l in range(i):
-            if A[i, l] != 0.0:
-                acc += h * A[i, l] * k[l, j]
-        ys[j] = acc
+    """``ys = y + h sum_l A[i, l] k[l]``: the state at stage ``i`` of a step ``h``, one
+    pass over the state per nonzero coefficient (vectorised; the sums in the order of
+    ``l``, as element by element)."""
+    m = y.shape[0]
+    first = True
+    for l in range(i):
+        a = A[i, l]
+        if a != 0.0:
+            ha = h * a
+            kl = k[l]
+            if first:
+                for j in range(m):
+                    ys[j] = y[j] + ha * kl[j]
+                first = False
+            else:
+                for j in range(m):
+                    ys[j] += ha * kl[j]
+    if first:
+        for j in range(m):
+            ys[j] = y[j]
+
+
+@njit(cache=True, **NO_REFCOUNT)
+def _combine(b, k, h, y, w):  # pragma: no cover - compiled
+    """``y += h sum_i b[i] k[i]`` (every i, zeros too: a NaN slope still spreads), the sum
+    accumulated in ``w`` one stage at a time (vectorised; the order of i)."""
+    m = y.shape[0]
+    for j in range(m):
+        w[j] = 0.0
+    for i in range(b.shape[0]):
+        bi = b[i]
+        ki = k[i]
+        for j in range(m):
+            w[j] += bi * ki[j]
+    for j in range(m):
+        y[j] += h * w[j]
 
 
 @njit(cache=True)
@@ -326,7 +264,7 @@ def _erk_fixed(A, b, c, mode, rhs, Mlu, piv, C, K, nl, force, p,
     """Body of :func:`erk_fixed_kernel`; ``vm`` as in :func:`_deriv`; ``monitor`` called
     when its accumulator ``mon_acc`` is not empty."""
     ws = _workspace(mode, y0, b.shape[0], nsteps // save_every + 1, 5)
-    lw = _linear_work(mode, Mlu, piv, C, K)
+    lw = linear_work(mode, Mlu, piv, C, K)
     ks = _erk_fixed_loop(A, b, c, mode, rhs, Mlu, piv, lw, K, nl, force, p, t0, dt, nsteps,
                          save_every, max_abs, vm, monitor, mon_acc, ws)
     T, Y, D, info = ws[0], ws[1], ws[2], ws[3]
@@ -364,11 +302,7 @@ def _erk_fixed_loop(A, b, c, mode, rhs, Mlu, piv, lw, K, nl, force, p, t0, dt, n
             _stage_state(A, i, y, k, dt, ys)
             _deriv(mode, rhs, Mlu, piv, lw, K, nl, force, p, t + c[i] * dt, ys, k[i],
                    F, f, Kt, Ct, tmp, vm)
-        for j in range(m):
-            acc = 0.0
-            for i in range(s):
-                acc += b[i] * k[i, j]
-            y[j] += dt * acc
+        _combine(b, k, dt, y, ys)
         info[3] += s - 1
         code, idx = _check(y, nq, max_abs)
         if code != 0:
@@ -439,7 +373,7 @@ def _dopri(mode, rhs, Mlu, piv, C, K, nl, force, p, y0, t0, dt_out, nout,
     Returns T, Y, dY/dt at the grid, info = status, accepted steps, index, rhs evaluations,
     rejected steps, mass factorisations, and [t] reached."""
     ws = _workspace(mode, y0, 7, nout + 1, 6)
-    lw = _linear_work(mode, Mlu, piv, C, K)
+    lw = linear_work(mode, Mlu, piv, C, K)
     m = y0.shape[0]
     extra = (np.zeros(m), np.zeros(m), np.zeros(m), np.zeros(1))
     iout = _dopri_loop(mode, rhs, Mlu, piv, lw, K, nl, force, p, t0, dt_out, nout,

@@ -49,6 +49,7 @@ from pathlib import Path
 import numpy as np
 
 OUT = Path(__file__).resolve().parent / "results" / "fe.json"
+os.environ["SHEARER_FE_CACHE"] = "off"  # measure the work, not the disk cache (children too)
 
 
 def p2_dofs(size: float) -> tuple[int, int]:

@@ -91,3 +91,36 @@ def test_block_lanczos_equals_arpack_free_free(box):
     np.testing.assert_allclose(X.T @ (fe.M @ X), np.eye(16), atol=1e-10)
     KX = X.T @ (fe.K @ X)
     assert np.abs(KX - np.diag(blk.omega2)).max() < 1e-8 * blk.omega2.max()
+
+
+def test_refined_mesh_keeps_domain_and_groups(box):
+    from shearer.fe.mesh import refine_mesh
+
+    coarse = box(L, B, B, 2, 1, 1)
+    fine = refine_mesh(coarse)
+    assert fine.n_elements == 8 * coarse.n_elements
+    assert abs(fine.volume() / (L * B * B) - 1) < 1e-12  # oriented, the same box
+    root = fine.points[fine.group("root")]
+    assert np.all(root[:, 0] == 0.0) and len(root) == 9  # the 3 x 3 nodes of the face
+    assert np.flatnonzero(fine.points[:, 0] == 0.0).size == 9
+
+
+def test_nested_refinement_gives_the_theoretical_order(box):
+    """The rod on rollers, P2, on nested meshes: a structured mesh refined uniformly once,
+    twice and three times (h, h/2, h/4 with the same element shapes; the structured
+    mesh itself has other shapes, so it is not one of the three): order 4 (observed at
+    writing 3.88, 3.78 for the first two modes, from below)."""
+    from shearer.fe.mesh import refine_mesh
+
+    mesh, f = refine_mesh(box(L, B, B, 2, 1, 1, groups=False)), []
+    rollers = [("y=0", ("y",)), (f"y={B}", ("y",)), ("z=0", ("z",)), (f"z={B}", ("z",))]
+    for _ in range(3):
+        fe = assemble(mesh, STEEL, 2)
+        f.append(solve_modes(*_kr(reduce(fe, fix=rollers)), n=3).frequencies[1:])
+        mesh = refine_mesh(mesh)
+    p, _ = observed_order([1.0, 0.5, 0.25], np.array(f))
+    assert np.all(np.abs(p - 4.0) < 0.4)
+
+
+def _kr(red):
+    return red.K, red.M

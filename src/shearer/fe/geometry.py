@@ -172,11 +172,15 @@ def build_housing(settings: HousingConfig, size: float | None = None,
     finally:
         if not was:
             gmsh.finalize()
-    ys = -settings.arm.width / 2
-    sensors = {n: (x, ys, z) for n, x, z in zip(settings.sensors.names, settings.sensors.x,
-                                                 settings.sensors.z, strict=True)}
-    return Housing(mesh, {h.name: h for h in holes}, sensors, cad_volume,
+    return Housing(mesh, {h.name: h for h in holes}, sensor_points(settings), cad_volume,
                    cad_centre, settings)
+
+
+def sensor_points(settings: HousingConfig) -> dict[str, tuple[float, float, float]]:
+    """The sensor points (m) on the outer face of the side wall (y = -width / 2)."""
+    ys = -settings.arm.width / 2
+    return {n: (x, ys, z) for n, x, z in zip(settings.sensors.names, settings.sensors.x,
+                                              settings.sensors.z, strict=True)}
 
 
 def nearest_node(mesh: FeMesh, point) -> int:

@@ -1,6 +1,14 @@
 """The built-in housing end to end: geometry -> mesh -> K, M -> couplings -> modes ->
 transient, as the command line and the benchmark use it.
 
+Disk cache (:func:`cache_dir`): the mesh of a housing and its modes are kept on disk,
+keyed by a SHA-256 of everything they depend on -- the validated settings, element size,
+grading, gmsh's version and the source of the meshing modules for the mesh; that key,
+the element order, support, couplings, number of modes, factoriser and the source of
+the assembly, coupling and eigensolver modules for the modes -- so a repeated ``shearer
+run cugh`` or ``shearer fe transient`` skips meshing, factorisation and Lanczos. A change
+of any input or of that code gives a new key (old entries are never read again).
+
 Service boundary condition ("bolted at the hinge holes", issue 16): both articulated
 holes are pins, their masters fixed in x, y, z and in the rotations about x and z; the
 rotation about the pin axis (y) stays free. ``free=True`` gives the free-free housing
@@ -9,15 +17,20 @@ rotation about the pin axis (y) stays free. ``free=True`` gives the free-free ho
 
 from __future__ import annotations
 
+import hashlib
+import json
+import os
 import time
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
 from .config import LoadedHousing, load_housing
 from .couplings import Coupling, Reduced, reduce
 from .elasticity import FeModel, assemble
-from .geometry import Housing, build_housing, nearest_node
+from .geometry import Housing, build_housing, holes_of, nearest_node, sensor_points
+from .mesh import FeMesh
 from .modes import Modes, solve_modes
 
 PIN = ("x", "y", "z", "rx", "rz")
@@ -44,9 +57,23 @@ class HousingRun:
     def sensor_nodes(self) -> dict[str, int]:
         return {n: nearest_node(self.fe.mesh, p) for n, p in self.housing.sensors.items()}
 
+    cache_key: str | None = None
+    """Key of the mesh and the reduced system in the disk cache (None: no cache)."""
+
     def modes(self, n: int = 30, factoriser: str = "auto") -> Modes:
         t = time.perf_counter()
+        path = None
+        if self.cache_key is not None and (root := cache_dir()) is not None:
+            path = root / f"modes-{_digest(self.cache_key, n, factoriser)}.npz"
+            m = _load_modes(path, self.red.n_dofs)
+            if m is not None:
+                self.timings["modes_s"] = time.perf_counter() - t
+                self.timings["modes_cached"] = 1.0
+                return m
         m = solve_modes(self.red.K, self.red.M, n=n, factoriser=factoriser)
+        if path is not None:
+            _save(path, omega2=m.omega2, shapes=m.shapes, rigid=m.rigid,
+                  meta=json.dumps({"factoriser": m.factoriser, "timings": m.timings}))
         self.timings["modes_s"] = time.perf_counter() - t
         return m
 
@@ -60,20 +87,114 @@ def prepare(path=None, size: float | None = None, order: int | None = None,
     how the mesh resolves the holes (:func:`~shearer.fe.geometry.build_housing`)."""
     loaded = load_housing(path)
     s = loaded.settings
+    order = order or s.mesh.order
     t0 = time.perf_counter()
-    housing = build_housing(s, size=size, workdir=workdir, grading=grading)
+    root = cache_dir() if workdir is None else None  # a workdir wants its housing.msh
+    mesh_key = _digest(repr(s), float(size or s.mesh.size), grading, _gmsh_version(),
+                       _source("geometry.py", "mesh.py"))
+    housing = _load_housing_mesh(root / f"mesh-{mesh_key}.npz", s) if root else None
+    if housing is None:
+        housing = build_housing(s, size=size, workdir=workdir, grading=grading)
+        if root:
+            _save_housing_mesh(root / f"mesh-{mesh_key}.npz", housing)
     t1 = time.perf_counter()
-    fe = assemble(housing.mesh, s.material, order or s.mesh.order)
+    fe = assemble(housing.mesh, s.material, order)
     t2 = time.perf_counter()
+    red = _reduce_housing(housing, fe, free, fix, bearings)
+    t3 = time.perf_counter()
+    key = None
+    if root:
+        key = _digest(mesh_key, order, free, repr(fix), bearings,
+                      _source("elasticity.py", "couplings.py", "modes.py"))
+    return HousingRun(loaded, housing, fe, red, {"mesh_s": t1 - t0, "assembly_s": t2 - t1,
+                                                 "reduction_s": t3 - t2}, key)
+
+
+def cache_dir() -> Path | None:
+    """Folder of the FE disk cache: ``$SHEARER_FE_CACHE`` (``off``: no cache), else
+    ``$XDG_CACHE_HOME/shearer/fe`` (default ``~/.cache/shearer/fe``); None where it
+    cannot be created."""
+    env = os.environ.get("SHEARER_FE_CACHE", "")
+    if env.lower() in ("off", "0", "no", "false"):
+        return None
+    root = Path(env) if env else Path(os.environ.get("XDG_CACHE_HOME") or
+                                      Path.home() / ".cache") / "shearer" / "fe"
+    try:
+        root.mkdir(parents=True, exist_ok=True)
+    except OSError:
+        return None
+    return root
+
+
+def _digest(*parts) -> str:
+    return hashlib.sha256(json.dumps([str(p) for p in parts]).encode()).hexdigest()[:32]
+
+
+def _source(*names: str) -> str:
+    here = Path(__file__).parent
+    return hashlib.sha256(b"".join((here / n).read_bytes() for n in names)).hexdigest()
+
+
+def _gmsh_version() -> str:
+    try:
+        from importlib.metadata import version
+
+        return version("gmsh")
+    except Exception:
+        return "unknown"
+
+
+def _save(path: Path, **arrays) -> None:
+    """Write an npz atomically (a temporary name, then a rename); a full disk or a
+    read-only folder leaves no cache entry and no error."""
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    try:
+        with open(tmp, "wb") as fh:
+            np.savez(fh, **arrays)
+        os.replace(tmp, path)
+    except OSError:
+        tmp.unlink(missing_ok=True)
+
+
+def _save_housing_mesh(path: Path, h: Housing) -> None:
+    groups = {f"group_{k}": v for k, v in h.mesh.groups.items()}
+    _save(path, points=h.mesh.points, tets=h.mesh.tets, cad=np.array(
+        [h.cad_volume, *h.cad_centre]), origin=np.array(h.mesh.origin), **groups)
+
+
+def _load_housing_mesh(path: Path, s) -> Housing | None:
+    try:
+        with np.load(path) as z:
+            groups = {k[6:]: z[k] for k in z.files if k.startswith("group_")}
+            mesh = FeMesh(z["points"], z["tets"], groups, str(z["origin"]))
+            cad = z["cad"]
+    except (OSError, KeyError, ValueError):
+        return None
+    holes = holes_of(s)
+    return Housing(mesh, {h.name: h for h in holes}, sensor_points(s), float(cad[0]),
+                   tuple(float(c) for c in cad[1:]), s)
+
+
+def _load_modes(path: Path, n_dofs: int) -> Modes | None:
+    try:
+        with np.load(path) as z:
+            shapes, omega2, rigid = z["shapes"], z["omega2"], z["rigid"]
+            meta = json.loads(str(z["meta"]))
+    except (OSError, KeyError, ValueError):
+        return None
+    if shapes.shape[0] != n_dofs:
+        return None
+    timings = meta["timings"] | {"cached": 1.0}
+    return Modes(omega2, shapes, rigid, meta["factoriser"], timings)
+
+
+def _reduce_housing(housing: Housing, fe: FeModel, free: bool, fix, bearings: str) -> Reduced:
     couplings = [Coupling(h.name, h.centre, bearings if h.kind == "bearing" else "rigid")
                  for h in housing.holes.values()]
     if fix is None:
         fix = [] if free else [(h.name, PIN) for h in housing.holes.values()
                                if h.kind == "hinge"]
-    red = reduce(fe, couplings, fix)
-    t3 = time.perf_counter()
-    return HousingRun(loaded, housing, fe, red, {"mesh_s": t1 - t0, "assembly_s": t2 - t1,
-                                                 "reduction_s": t3 - t2})
+    return reduce(fe, couplings, fix)
 
 
 def demo_loads(duration: float = 0.2, dt: float = 1e-4, groups=None):
@@ -105,8 +226,6 @@ def convergence_study(sizes=(0.09, 0.0636, 0.045, 0.0318), n_modes: int = 10,
     spoil that pair's order. Returns sizes, DOFs, frequencies (Hz, one row per size),
     ``observed_order`` and ``extrapolated_hz`` (one row per triple) and the relative
     error of each mesh against the finest triple's extrapolation."""
-    from .reference import observed_order
-
     sizes = sorted((float(x) for x in sizes), reverse=True)
     if len(sizes) < 3:
         raise ValueError("a convergence study needs at least three sizes")
@@ -119,15 +238,58 @@ def convergence_study(sizes=(0.09, 0.0636, 0.045, 0.0318), n_modes: int = 10,
         dofs.append(run.red.n_dofs)
         wall.append(time.perf_counter() - t)
         del run, modes
-    f = np.array(f)
+    return _richardson(sizes, np.array(f)) | {
+        "sizes_m": sizes, "grading": grading, "order": order, "reduced_dofs": dofs,
+        "wall_s": wall}
+
+
+def nested_convergence(size: float = 0.25, levels: int = 3, n_modes: int = 10,
+                       order: int = 2, path=None, free: bool = False) -> dict:
+    """Mesh convergence on nested meshes: the housing meshed once at ``size`` (holes at
+    the ``curvature`` grading), then refined uniformly ``levels - 1`` times
+    (:func:`~shearer.fe.mesh.refine_mesh`: ``h, h/2, h/4``, the same polyhedral domain).
+    Unlike :func:`convergence_study` this measures the discretisation error alone: no
+    remeshing noise, no change of the chords of the holes, the same number of element
+    layers through a wall at every level in proportion. Same outputs (``sizes_m``: the
+    nominal ``size / 2^k``)."""
+    from .mesh import refine_mesh
+
+    loaded = load_housing(path)
+    s = loaded.settings
+    housing = build_housing(s, size=size)
+    mesh = housing.mesh
+    f, dofs, wall, sizes, tets = [], [], [], [], []
+    for k in range(levels):
+        t = time.perf_counter()
+        if k:
+            mesh = refine_mesh(mesh)
+        fe = assemble(mesh, s.material, order)
+        red = _reduce_housing(housing, fe, free, None, "rigid")
+        del fe
+        modes = solve_modes(red.K, red.M, n=n_modes + (6 if free else 0))
+        f.append(modes.frequencies[modes.elastic][:n_modes])
+        dofs.append(red.n_dofs)
+        tets.append(mesh.n_elements)
+        sizes.append(size / 2 ** k)
+        wall.append(time.perf_counter() - t)
+        del red, modes
+    return _richardson(sizes, np.array(f)) | {
+        "sizes_m": sizes, "grading": "nested", "order": order, "reduced_dofs": dofs,
+        "tetrahedra": tets, "wall_s": wall}
+
+
+def _richardson(sizes, f) -> dict:
+    """Observed order and extrapolation of every three consecutive sizes; the relative
+    error of each mesh against the finest triple's extrapolation."""
+    from .reference import observed_order
+
     orders, extra = [], []
     for k in range(len(sizes) - 2):
         p, fs = observed_order(sizes[k:k + 3], f[k:k + 3])
         orders.append(p)
         extra.append(fs)
     best = extra[-1]
-    return {"sizes_m": sizes, "grading": grading, "order": order, "reduced_dofs": dofs,
-            "wall_s": wall, "frequencies_hz": f.tolist(),
+    return {"frequencies_hz": f.tolist(),
             "observed_order": [_nan_to_none(p) for p in orders],
             "extrapolated_hz": [_nan_to_none(x) for x in extra],
             "relative_error": [_nan_to_none(row / best - 1) for row in f]}

@@ -170,3 +170,46 @@ def write_mesh(mesh: FeMesh, path: str | Path, file_format: str | None = None,
     else:
         meshio.write(path, m, file_format=fmt)
     return path
+
+
+def refine_mesh(mesh: FeMesh) -> FeMesh:
+    """Uniform refinement (each tetrahedron into eight, scikit-fem ``MeshTet.refined``):
+    the new vertices are the edge midpoints, so the refined mesh covers the same
+    polyhedral domain (curved surfaces stay at the coarse mesh's chords) and the meshes
+    of repeated refinement are nested, ``h, h/2, h/4``. A group gains the midpoints of
+    the edges of the boundary faces whose three vertices are in the group.
+
+    >>> import numpy as np
+    >>> tet = FeMesh(np.array([[0., 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]]),
+    ...              np.array([[0, 1, 2, 3]]), {"base": np.array([0, 1, 2])})
+    >>> fine = refine_mesh(tet)
+    >>> fine.n_elements, fine.n_nodes, fine.group("base").size, round(fine.volume(), 12)
+    (8, 10, 6, 0.166666666667)
+    """
+    from skfem import MeshTet
+
+    m = MeshTet(np.ascontiguousarray(mesh.points.T), np.ascontiguousarray(mesh.tets.T))
+    r = m.refined()
+    n0 = m.p.shape[1]
+    if r.p.shape[1] != n0 + m.edges.shape[1] or not np.allclose(
+            r.p[:, n0:], 0.5 * (m.p[:, m.edges[0]] + m.p[:, m.edges[1]])):
+        raise RuntimeError("scikit-fem's refinement no longer numbers the new vertices "
+                           "as the edge midpoints")
+    edge_key = m.edges[0].astype(np.int64) * n0 + m.edges[1]  # sorted pairs
+    order = np.argsort(edge_key)
+    bf = m.facets[:, m.boundary_facets()]
+    groups = {}
+    for name, nodes in mesh.groups.items():
+        inside = np.zeros(n0, dtype=bool)
+        inside[nodes] = True
+        faces = bf[:, np.all(inside[bf], axis=0)]
+        pairs = np.concatenate([np.sort(faces[[a, b]], axis=0) for a, b in
+                                ((0, 1), (1, 2), (0, 2))], axis=1)
+        keys = np.unique(pairs[0].astype(np.int64) * n0 + pairs[1])
+        edges = order[np.searchsorted(edge_key, keys, sorter=order)]
+        groups[name] = np.unique(np.concatenate([nodes, n0 + edges]))
+    points = np.ascontiguousarray(r.p.T)
+    tets = np.ascontiguousarray(r.t.T).astype(np.int64)
+    bad = _tet_volumes(points, tets) < 0  # orient every tetrahedron positively
+    tets[bad] = tets[bad][:, [0, 2, 1, 3]]
+    return FeMesh(points, tets, groups, mesh.origin)

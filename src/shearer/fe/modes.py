@@ -174,20 +174,20 @@ def solve_modes(K: sp.spmatrix, M: sp.spmatrix, n: int = 30, shift_hz: float = 1
     if method not in ("auto", "block", "arpack"):
         raise ConfigError(f"must be auto, block or arpack (got {method!r})", key="method")
     scale = float(np.median(K.diagonal() / np.maximum(M.diagonal(), 1e-300)))
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     info: dict[str, float] = {}
     if N <= max(dense_below, n + 1):
         from scipy.linalg import eigh
 
         w, v = eigh(K.toarray(), M.toarray())
         w, v = w[:n], v[:, :n]
-        name, t1 = "lapack (dense)", time.perf_counter()
+        name, t1, c1 = "lapack (dense)", time.perf_counter(), time.process_time()
     else:
         sigma = -(2 * np.pi * shift_hz) ** 2
         A = (K - sigma * M).tocsc()
         solve, name = factorise(A, factoriser)
         del A
-        t1 = time.perf_counter()
+        t1, c1 = time.perf_counter(), time.process_time()
         # one BLAS thread while the Lanczos loop (numpy's OpenBLAS) and the factor's
         # solves (the system BLAS of CHOLMOD) alternate: two pools of spinning threads
         # on the same cores made the iteration 3.7x slower (90k DOFs, 2 cores; docs/fe.md)
@@ -214,10 +214,11 @@ def solve_modes(K: sp.spmatrix, M: sp.spmatrix, n: int = 30, shift_hz: float = 1
         v /= np.sqrt(np.einsum("ij,ij->j", v, M @ v))
     order = np.argsort(w)
     w, v = w[order], v[:, order]
-    t2 = time.perf_counter()
+    t2, c2 = time.perf_counter(), time.process_time()
     rigid = w < RIGID_TOL * scale
-    return Modes(w, v, rigid, name, {"factorisation_s": t1 - t0, "lanczos_s": t2 - t1}
-                 | info)
+    return Modes(w, v, rigid, name, {"factorisation_s": t1 - t0, "lanczos_s": t2 - t1,
+                                     "factorisation_cpu_s": c1 - c0,
+                                     "lanczos_cpu_s": c2 - c1} | info)
 
 
 def _rayleigh_ritz(K, M, X):

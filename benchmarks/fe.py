@@ -119,6 +119,18 @@ def convergence(sizes) -> dict:
     return out | {"load_average_before": load0, "load_average_after": os.getloadavg()}
 
 
+def nested(size: float = 0.5) -> dict:
+    """The housing meshed once at ``size`` and refined uniformly: P1 on h, h/2, h/4
+    (observed order on a fixed polyhedral domain), P2 on h, h/2 (1.2M DOFs at h/4)."""
+    from shearer.fe.housing import nested_convergence
+
+    load0 = os.getloadavg()
+    p1 = nested_convergence(size, levels=3, n_modes=10, order=1)
+    p2 = nested_convergence(size, levels=2, n_modes=10, order=2)
+    return {"p1": p1, "p2": p2, "load_average_before": load0,
+            "load_average_after": os.getloadavg()}
+
+
 def transient(size: float = 0.06, n_modes: int = 100) -> dict:
     from shearer.fe.housing import demo_loads, prepare
     from shearer.fe.transient import modal_transient, newmark_modal
@@ -148,8 +160,9 @@ def main() -> None:
     ap.add_argument("--skip-730k", action="store_true")
     ap.add_argument("--skip-convergence", action="store_true")
     ap.add_argument("--skip-transient", action="store_true")
-    ap.add_argument("--sizes", default="0.09,0.0636,0.045,0.0318",
+    ap.add_argument("--sizes", default="0.045,0.036,0.0288,0.023",
                     help="element sizes of the convergence study, m")
+    ap.add_argument("--skip-nested", action="store_true")
     args = ap.parse_args()
     from shearer.fe.modes import available_factorisers
 
@@ -178,6 +191,10 @@ def main() -> None:
     if not args.skip_convergence:
         out["convergence"] = convergence([float(x) for x in args.sizes.split(",")])
         print("convergence orders:", out["convergence"]["observed_order"], flush=True)
+    if not args.skip_nested:
+        out["convergence_nested"] = nested()
+        print("nested convergence orders:", out["convergence_nested"]["p1"]["observed_order"],
+              flush=True)
     if not args.skip_transient:
         tr = transient()
         out["transient_2s_100modes_s"] = tr["integration_s"]

@@ -280,7 +280,7 @@ def nested_convergence(size: float = 0.25, levels: int = 3, n_modes: int = 10,
 
 def _richardson(sizes, f) -> dict:
     """Observed order and extrapolation of every three consecutive sizes; the relative
-    error of each mesh against the finest triple's extrapolation."""
+    error of each mesh against the finest triple's extrapolation (none for two sizes)."""
     from .reference import observed_order
 
     orders, extra = [], []
@@ -288,11 +288,11 @@ def _richardson(sizes, f) -> dict:
         p, fs = observed_order(sizes[k:k + 3], f[k:k + 3])
         orders.append(p)
         extra.append(fs)
-    best = extra[-1]
+    rel = [_nan_to_none(row / extra[-1] - 1) for row in f] if extra else []
     return {"frequencies_hz": f.tolist(),
             "observed_order": [_nan_to_none(p) for p in orders],
             "extrapolated_hz": [_nan_to_none(x) for x in extra],
-            "relative_error": [_nan_to_none(row / best - 1) for row in f]}
+            "relative_error": rel}
 
 
 def _nan_to_none(a) -> list:

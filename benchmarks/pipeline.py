@@ -24,7 +24,10 @@ compiled, the OS file cache filled):
   ``model.simulation``: matrices, equilibrium, packing), ``integrate_first_s`` /
   ``integrate_s`` (the integrator, first call and warm), ``dataset_s`` (Dataset and
   derived outputs), ``statistics_s`` (the summary), ``write_s`` (result.nc and
-  summary.csv), ``figures_first_s`` / ``figures_s`` (the PNG figures, first and warm).
+  summary.csv), ``figures_first_s`` / ``figures_s`` (the PNG figures, first and warm,
+  drawn one after another in this process: ``shearer run`` itself draws them on two
+  processes when a core is free, :func:`shearer.plots.forked_figures`, which the
+  command's wall times above include and these stages do not).
 
 ``--baseline SRC`` (and ``--tree NAME=SRC``, repeatable) measures the same with
 ``PYTHONPATH=SRC`` (another checkout's ``src``, e.g. ``git archive <commit> | tar -x``),

@@ -31,13 +31,31 @@ def test_run_writes_result_and_summary(tmp_path):
         assert (out / f).stat().st_size > 0
 
 
-def test_modes_table(tmp_path):
-    r = runner.invoke(app, ["modes", "traction-swing", "--out", str(tmp_path)])
+@pytest.mark.parametrize("variant", ["physical", "printed"])
+def test_modes_table(tmp_path, variant):
+    """`shearer modes` writes the API's modes (shearer.modes) of the configuration it is
+    given. calibrated, 000 Table 6: since issue 13 the arm is fitted in the variant
+    lift_cylinder=printed, where the mode with the largest beta1 share is within 10 % of
+    16.74 Hz (test_calibrated_arm_mode_at_table6 holds the spectrum-peak check); in the
+    physical variant the soft cylinder puts the arm swing far below it."""
+    import shearer
+
+    cfg = tmp_path / "cfg.toml"
+    cfg.write_text(f'[preset]\nextends = "mg500-1130wd"\n\n[cylinder]\nvariant = "{variant}"\n')
+    r = runner.invoke(app, ["modes", "traction-swing", "--config", str(cfg),
+                            "--out", str(tmp_path / "m")])
     assert r.exit_code == 0, r.output
-    m = pd.read_csv(tmp_path / "modes.csv")
+    m = pd.read_csv(tmp_path / "m" / "modes.csv")
     assert len(m) == 13 and (m.frequency_hz.diff().dropna() >= 0).all()
-    g2 = m[m.dof == "gamma2"]
-    assert g2.frequency_hz.min() == pytest.approx(16.74, rel=0.01)
+    api = shearer.modes("traction-swing", overrides={"cylinder.variant": variant})
+    assert list(m.dof) == list(api.dof)
+    want = api.frequency_hz.to_numpy()
+    assert m.frequency_hz.to_numpy() == pytest.approx(want, rel=1e-5)  # csv: 6 digits
+    arm = float(m[m.dof == "beta1"].frequency_hz.max())
+    if variant == "printed":
+        assert arm == pytest.approx(16.74, rel=0.10)
+    else:
+        assert arm < 0.5 * 16.74
 
 
 @pytest.mark.parametrize("args", [["--speed", "-2"], ["--pitch", "80"], ["--hardness", "0"]])

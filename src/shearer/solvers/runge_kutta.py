@@ -291,6 +291,7 @@ def _erk_fixed_loop(A, b, c, mode, rhs, Mlu, piv, lw, K, nl, force, p, t0, dt, n
         monitor(t0, 0.0, y, k[0], p, mon_acc)
     _store(T, Y, D, 0, t0, y, k[0])
     ks = 1
+    until_save = save_every  # a countdown instead of step % save_every (an integer divide)
     for step in range(1, nsteps + 1):
         t = t0 + (step - 1) * dt
         if vm is not None:
@@ -315,9 +316,11 @@ def _erk_fixed_loop(A, b, c, mode, rhs, Mlu, piv, lw, K, nl, force, p, t0, dt, n
         info[3] += 1
         if mon:
             monitor(t1, dt, y, k[0], p, mon_acc)
-        if step % save_every == 0:
+        until_save -= 1
+        if until_save == 0:
             _store(T, Y, D, ks, t1, y, k[0])
             ks += 1
+            until_save = save_every
     if vm is not None:
         _variable_info(vm[7], info, 4)
     return ks
@@ -375,7 +378,7 @@ def _dopri(mode, rhs, Mlu, piv, C, K, nl, force, p, y0, t0, dt_out, nout,
     ws = _workspace(mode, y0, 7, nout + 1, 6)
     lw = linear_work(mode, Mlu, piv, C, K)
     m = y0.shape[0]
-    extra = (np.zeros(m), np.zeros(m), np.zeros(m), np.zeros(1))
+    extra = (np.zeros(m), np.zeros(m), np.zeros(m), np.zeros(1), np.zeros(A.shape[0]))
     iout = _dopri_loop(mode, rhs, Mlu, piv, lw, K, nl, force, p, t0, dt_out, nout,
                        rtol, atol, h0, h_max, safety, min_factor, max_factor, max_steps,
                        max_abs, A, b, e, P, vm, monitor, mon_acc, ws, extra)
@@ -390,7 +393,7 @@ def _dopri_loop(mode, rhs, Mlu, piv, lw, K, nl, force, p, t0, dt_out, nout,
     """The steps of :func:`_dopri` in the arrays ``ws`` and ``extra`` (compiled without
     reference counting, as :func:`_erk_fixed_loop`); returns the number of samples."""
     T, Y, D, info, F, f, Kt, Ct, tmp, k, y, ys = ws
-    ynew, yout, dout, tinfo = extra
+    ynew, yout, dout, tinfo, wq = extra
     m = y.shape[0]
     nq = m // 2 if mode == 1 else m
     s = 7
@@ -440,11 +443,16 @@ def _dopri_loop(mode, rhs, Mlu, piv, lw, K, nl, force, p, t0, dt_out, nout,
         info[3] += s - 1
         err = 0.0
         finite = True
+        # sum_i e_i k_i, one vectorised pass per stage into yout (free until the output)
         for j in range(m):
-            ej = 0.0
-            for i in range(s):
-                ej += e[i] * k[i, j]
-            ej *= h
+            yout[j] = 0.0
+        for i in range(s):
+            ei = e[i]
+            ki = k[i]
+            for j in range(m):
+                yout[j] += ei * ki[j]
+        for j in range(m):
+            ej = yout[j] * h
             sc = atol + rtol * max(abs(y[j]), abs(ynew[j]))
             err += (ej / sc) ** 2
             if finite and not np.isfinite(ynew[j]):
@@ -461,15 +469,17 @@ def _dopri_loop(mode, rhs, Mlu, piv, lw, K, nl, force, p, t0, dt_out, nout,
                 if iout == nout:
                     tg = t_end
                 th = (tg - t) / h
+                for i in range(s):  # the weights of the stages, once per output point
+                    q_ = 0.0
+                    pw = th
+                    for c_ in range(4):
+                        q_ += P[i, c_] * pw
+                        pw *= th
+                    wq[i] = q_
                 for j in range(m):
                     acc = 0.0
                     for i in range(s):
-                        q_ = 0.0
-                        pw = th
-                        for c_ in range(4):
-                            q_ += P[i, c_] * pw
-                            pw *= th
-                        acc += k[i, j] * q_
+                        acc += k[i, j] * wq[i]
                     yout[j] = y[j] + h * acc
                 if th == 1.0:
                     for j in range(m):

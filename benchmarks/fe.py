@@ -120,13 +120,13 @@ def convergence(sizes) -> dict:
 
 
 def nested(size: float = 0.5) -> dict:
-    """The housing meshed once at ``size`` and refined uniformly: P1 on h, h/2, h/4
-    (observed order on a fixed polyhedral domain), P2 on h, h/2 (1.2M DOFs at h/4)."""
+    """The housing meshed once at ``size`` and refined uniformly, h, h/2, h/4 (observed
+    order on a fixed polyhedral domain): P1 (117k DOFs at h/4) and P2 (about 870k)."""
     from shearer.fe.housing import nested_convergence
 
     load0 = os.getloadavg()
     p1 = nested_convergence(size, levels=3, n_modes=10, order=1)
-    p2 = nested_convergence(size, levels=2, n_modes=10, order=2)
+    p2 = nested_convergence(size, levels=3, n_modes=10, order=2)
     return {"p1": p1, "p2": p2, "load_average_before": load0,
             "load_average_after": os.getloadavg()}
 

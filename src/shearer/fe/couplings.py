@@ -220,8 +220,9 @@ def reduce(fe: FeModel, couplings: list[Coupling] | tuple = (),
     newidx[cols_kept] = np.arange(cols_kept.size)
     T = T[:, cols_kept].tocsr()
     masters = {g: newidx[m] for g, m in masters.items()}
-    Kr = (T.T @ fe.K @ T).tocsr()
-    Mr = (T.T @ fe.M @ T).tocsr()
+    Tt = T.T.tocsr()  # CSR: a CSC left factor would convert K and M to CSC first
+    Kr = (Tt @ (fe.K @ T)).tocsr()
+    Mr = (Tt @ (fe.M @ T)).tocsr()
     distributing = {}
     for c in dist:
         dofs = fe.group_dofs(c.group)

@@ -4,11 +4,12 @@ What it shows: ``shearer.run("traction-swing", speed=3, hardness=3, pitch=0)`` a
 base condition of 000 (v = 3 m/min, f = 3, pitch 0; preset ``mg500-1130wd``), the
 dominant frequencies of the front ranging-arm (gamma2) and front walking-unit (x4)
 accelerations against 000 Table 6 (16.74 Hz, 11.23 Hz), ``shearer.modes`` (the
-linearised modes, to which the 16.74 Hz is calibrated), a spectrum figure of gamma2 and
-x4 (cf. 000 Fig. 8) with ``RunResult.plot_spectrum``, and an edited configuration: a
-keyword option (``speed=4``) and a dotted key (``overrides={"condition.depth":
-"500 mm"}``). Why the simulated gamma2 peak sits on a drum-load line and not on the mode:
-docs/models/traction_swing.md.
+linearised modes; the arm mode in the variant ``cylinder.variant = "printed"``, where the
+preset's arm is calibrated to the 16.74 Hz spectrum peak under the broadband loads, issue
+13), a spectrum figure of gamma2 and x4 (cf. 000 Fig. 8) with ``RunResult.plot_spectrum``,
+and an edited configuration: a keyword option (``speed=4``) and a dotted key
+(``overrides={"condition.depth": "500 mm"}``). Which variant reaches which Table 6 value,
+and why: docs/models/traction_swing.md.
 
     python examples/traction_swing.py [--out DIR] [--quick]
 
@@ -60,9 +61,11 @@ def main(argv=None) -> None:
           "kinetic-energy share")
     for m in modes.head(6).itertuples():
         print(f"  {m.mode:2d}  {m.frequency_hz:8.3f} Hz  {m.dof} ({m.share:.0%})")
-    arm = modes[modes.dof == "gamma2"].iloc[0]  # the arm's J_e is calibrated on this mode
-    print(f"  front ranging-arm mode: mode {arm['mode']}, {arm.frequency_hz:.3f} Hz "
-          f"(000 Table 6: {PAPER_HZ['gamma2'][1]:.2f} Hz)")
+    # the arm's J_e is calibrated in the printed lift-cylinder variant (issue 13)
+    printed = shearer.modes(MODEL, overrides={"cylinder.variant": "printed"})
+    arm = printed[printed.dof == "beta1"].iloc[0]
+    print(f"  front ranging-arm mode (cylinder.variant = printed): mode {arm['mode']}, "
+          f"{arm.frequency_hz:.3f} Hz (000 Table 6: {PAPER_HZ['gamma2'][1]:.2f} Hz)")
 
     fig, axes = plt.subplots(1, len(PAPER_HZ), figsize=(11, 3.8))
     for ax, dof in zip(axes, PAPER_HZ, strict=True):

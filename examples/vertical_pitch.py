@@ -4,11 +4,12 @@ What it shows: ``shearer.run("vertical-pitch", speed=3, hardness=3, pitch=0)`` a
 base condition of 001 (v = 3 m/min, f = 3, pitch 0; preset ``mg500-1130wd``), the
 dominant frequencies of the front rocker-arm (y2) and front walking-box (y12)
 accelerations against 001 Table 7 (14.24 Hz, 8.76 Hz), ``shearer.modes`` (the
-linearised modes, on which both values are calibrated), a spectrum figure of y2 and y12
-(cf. 001 Fig. 7) with ``RunResult.plot_spectrum``, and an edited configuration: a keyword
-option (``pitch=15``, 001 Fig. 8c) and a dotted key (``overrides={"condition.hardness":
-4}``, 001 Fig. 8b). Why the simulated peaks sit on the 9.6 Hz drum-load line and not on
-the modes: docs/models/vertical_pitch.md.
+linearised modes near them: since issue 13 the joints are calibrated to the y12 spectrum
+peak under the broadband loads, over four load seeds, and the rocker arm is not reached
+with it), a spectrum figure of y2 and y12 (cf. 001 Fig. 7) with
+``RunResult.plot_spectrum``, and an edited configuration: a keyword option (``pitch=15``,
+001 Fig. 8c) and a dotted key (``overrides={"condition.hardness": 4}``, 001 Fig. 8b). What
+the search over the assumed values found: docs/models/vertical_pitch.md.
 
     python examples/vertical_pitch.py [--out DIR] [--quick]
 

@@ -12,6 +12,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pandas as pd
 import pytest
 
 EXAMPLES = sorted((Path(__file__).resolve().parents[1] / "examples").glob("*.py"))
@@ -53,13 +54,15 @@ def _check_cutting_arm(text: str, out: Path):
         assert 0 < fn < 1 and 0 < zeta and 0 < transient < 30
 
 
-def _check_machine(text: str, paper_hz: dict, modes: dict, edited: str, shown):
-    for dof in paper_hz:  # dominant frequency of the simulated acceleration
+def _check_machine(text: str, out: Path, paper_hz: dict, modes: dict, edited: str, shown,
+                   rel: float):
+    summary = pd.read_csv(out / "base" / "summary.csv").set_index("dof")
+    for dof in paper_hz:  # dominant frequency of the simulated acceleration, as stored
         (f,), = _floats(rf"^\s+{dof}\s+.*?({NUMBER}) Hz\s+00\d Table", text)
-        assert 0.5 < f < 100, f"{dof}: {f} Hz"
-    for what, target in modes.items():  # the linearised modes are calibrated on these
+        assert f > 0 and f == pytest.approx(summary.loc[dof, "dominant_hz"], abs=0.006)
+    for what, target in modes.items():  # calibrated: the preset's modes near these
         (f,), = _floats(rf"{re.escape(what)}.*?mode \d+, ({NUMBER}) Hz", text)
-        assert abs(f / target - 1) < 0.01, f"{what}: mode at {f} Hz, target {target}"
+        assert abs(f / target - 1) < rel, f"{what}: mode at {f} Hz, target {target}"
     assert edited in text, text
     for dof in shown:  # average vibration, base and edited
         (a, b), = _floats(rf"^\s+{dof}\s+\(\w+\)\s+({NUMBER})\s+({NUMBER})$", text)
@@ -67,14 +70,16 @@ def _check_machine(text: str, paper_hz: dict, modes: dict, edited: str, shown):
 
 
 def _check_traction_swing(text: str, out: Path):
-    _check_machine(text, {"gamma2": 16.74, "x4": 11.23}, {"ranging-arm mode": 16.74},
-                   "traction speed 4 m/min, depth 500 mm", ("beta1", "gamma2", "x4"))
+    # the arm is fitted to the spectrum peak, its linear mode within 10 % (issue 13)
+    _check_machine(text, out, {"gamma2": 16.74, "x4": 11.23}, {"ranging-arm mode": 16.74},
+                   "traction speed 4 m/min, depth 500 mm", ("beta1", "gamma2", "x4"), 0.10)
 
 
 def _check_vertical_pitch(text: str, out: Path):
-    _check_machine(text, {"y2": 14.24, "y12": 8.76},
+    # the joints are fitted to the y12 spectrum peak (seed mean), the modes within 5 %
+    _check_machine(text, out, {"y2": 14.24, "y12": 8.76},
                    {"rocker arm (y2)": 14.24, "walking box (y12)": 8.76},
-                   "pitch 15 deg, f = 4", ("beta1", "y2", "y12"))
+                   "pitch 15 deg, f = 4", ("beta1", "y2", "y12"), 0.05)
 
 
 def _check_speed_sweep(text: str, out: Path):

@@ -290,3 +290,19 @@ def test_bad_event_settings_are_config_errors(key, value):
     with pytest.raises(ConfigError) as e:
         _cfg(**{key: value})
     assert key.split(".")[-1] in str(e.value)
+
+
+def test_event_keys_take_every_uint64_seed():
+    """A seed of 2**64 - 1 (the largest the configuration accepts) gives keys after an
+    int64 seed has compiled the key function (it raised OverflowError), and the keys of a
+    small seed are the key function's own on the same numbers."""
+    import numpy as np
+
+    from shearer.loads.chips import Events
+    from shearer.loads.drum import event_key
+
+    small = Events(seed=5, drum=1).keys(4)
+    assert [int(k) for k in small] == [int(event_key(5, 4 + j)) for j in range(4)]
+    big = Events(seed=2**64 - 1, drum=0).keys(4)
+    assert big.dtype == np.uint64 and len(set(big.tolist())) == 4
+    assert int(big[0]) == int(event_key(np.uint64(2**64 - 1), np.uint64(0)))

@@ -161,7 +161,10 @@ class Events:
         return np.array([v[k] for k in EVENT_FIELDS], dtype=float)
 
     def keys(self, npicks: int) -> np.ndarray:
-        return np.array([event_key(self.seed, self.drum * npicks + j)
+        # uint64 arguments: a Python int seed >= 2**63 has no int64 form (OverflowError
+        # when numba reuses an int64 specialisation); the same bits for every other seed
+        seed = np.uint64(self.seed)
+        return np.array([event_key(seed, np.uint64(self.drum * npicks + j))
                          for j in range(npicks)], dtype=np.uint64)
 
     def arrays(self, npicks: int) -> tuple[np.ndarray, np.ndarray]:

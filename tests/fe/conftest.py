@@ -24,18 +24,3 @@ def box_mesh(L, b, h, nx, ny, nz, groups=True) -> FeMesh:
 @pytest.fixture
 def box():
     return box_mesh
-
-
-@pytest.fixture(autouse=True, scope="session")
-def _fe_cache_in_a_temporary_folder(tmp_path_factory):
-    """The FE disk cache of these tests goes to a temporary folder, not ~/.cache (the
-    cache tests point it elsewhere themselves)."""
-    import os
-
-    old = os.environ.get("SHEARER_FE_CACHE")
-    os.environ["SHEARER_FE_CACHE"] = str(tmp_path_factory.mktemp("fe_cache"))
-    yield
-    if old is None:
-        os.environ.pop("SHEARER_FE_CACHE", None)
-    else:
-        os.environ["SHEARER_FE_CACHE"] = old

@@ -48,8 +48,32 @@ def test_figure_jobs_in_order_by_default(tmp_path):
     assert {p.read_text() for _, p, _ in jobs} == {str(os.getpid())}  # all drawn here
 
 
+def _one_thread(monkeypatch):
+    """The fork is refused while other threads run (a test run may have started some:
+    dask, numba); these tests are about the fork itself, so they see one thread."""
+    monkeypatch.setattr(plots.threading, "active_count", lambda: 1)
+
+
+def test_no_fork_while_another_thread_runs(tmp_path):
+    import threading
+
+    stop = threading.Event()
+    other = threading.Thread(target=stop.wait)
+    other.start()
+    try:
+        jobs = [(f"f{i}", tmp_path / f"f{i}.txt", _job(tmp_path / f"f{i}.txt"))
+                for i in range(2)]
+        with plots.forked_figures(when_idle=False):
+            plots.draw_figures(jobs)
+        assert {p.read_text() for _, p, _ in jobs} == {str(os.getpid())}  # all drawn here
+    finally:
+        stop.set()
+        other.join()
+
+
 @pytest.mark.skipif(not hasattr(os, "fork"), reason="no os.fork on this platform")
-def test_forked_figures_draw_the_first_job_in_a_child(tmp_path):
+def test_forked_figures_draw_the_first_job_in_a_child(tmp_path, monkeypatch):
+    _one_thread(monkeypatch)
     jobs = [(f"f{i}", tmp_path / f"f{i}.txt", _job(tmp_path / f"f{i}.txt")) for i in range(3)]
     with plots.forked_figures(when_idle=False):
         paths = plots.draw_figures(jobs)
@@ -60,7 +84,8 @@ def test_forked_figures_draw_the_first_job_in_a_child(tmp_path):
 
 
 @pytest.mark.skipif(not hasattr(os, "fork"), reason="no os.fork on this platform")
-def test_a_failure_in_the_child_is_raised_naming_the_figure(tmp_path):
+def test_a_failure_in_the_child_is_raised_naming_the_figure(tmp_path, monkeypatch):
+    _one_thread(monkeypatch)
     jobs = [("spectra", tmp_path / "a.txt", _job(tmp_path / "a.txt", fail=True)),
             ("other", tmp_path / "b.txt", _job(tmp_path / "b.txt"))]
     with plots.forked_figures(when_idle=False), pytest.raises(

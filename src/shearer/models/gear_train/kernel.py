@@ -171,6 +171,35 @@ def mesh_nonlinear(t, q, v, p, f, Kt, Ct):  # pragma: no cover - compiled
     return active
 
 
+@njit(cache=True, **NO_REFCOUNT)
+def _mesh_harmonics(p, b, H, cw, sw):  # pragma: no cover - compiled
+    """``(sum of the stiffness harmonics / k_m, e, e')`` of the mesh row at ``b`` from the
+    cosine and sine of its ``w t`` (004 Eq. (106)-(107), (112); angle addition for the
+    phase and the harmonics): one loop for the split (:func:`mesh_force`) and the explicit
+    (:func:`mesh_explicit`) laws."""
+    w = p[b + MESH.w]
+    cg = p[b + MESH.cg]
+    sg = p[b + MESH.sg]
+    c1 = cw * cg + sw * sg  # cos(w t - 2 pi gamma)
+    n1 = sw * cg - cw * sg
+    cl = c1
+    sl = n1
+    rel = 0.0
+    e = p[b + MESH.te0]
+    ed = 0.0
+    ha = b + MESH_WIDTH
+    for l in range(H):
+        kl = p[ha + 2 * H + l]
+        pl = p[ha + 3 * H + l]
+        rel += p[ha + l] * cl + p[ha + H + l] * sl
+        e += kl * cl + pl * sl
+        ed += (l + 1) * w * (pl * cl - kl * sl)
+        cn = cl * c1 - sl * n1
+        sl = sl * c1 + cl * n1
+        cl = cn
+    return rel, e, ed
+
+
 @njit(FORCE_SIG, cache=True, **NO_REFCOUNT)
 def mesh_force(t, p, F):  # pragma: no cover - compiled
     """The load table (motor, drum) and ``-[dk (delta_0 - e) - k e - c e'] a`` of every
@@ -197,25 +226,7 @@ def mesh_force(t, p, F):  # pragma: no cover - compiled
             cw = math.cos(w * t)
             sw = math.sin(w * t)
             w_prev = w
-        cg = p[b + MESH.cg]
-        sg = p[b + MESH.sg]
-        c1 = cw * cg + sw * sg
-        n1 = sw * cg - cw * sg
-        cl = c1
-        sl = n1
-        rel = 0.0
-        e = p[b + MESH.te0]
-        ed = 0.0
-        ha = b + MESH_WIDTH
-        for l in range(H):
-            kl = p[ha + 2 * H + l]
-            pl = p[ha + 3 * H + l]
-            rel += p[ha + l] * cl + p[ha + H + l] * sl
-            e += kl * cl + pl * sl
-            ed += (l + 1) * w * (pl * cl - kl * sl)
-            cn = cl * c1 - sl * n1
-            sl = sl * c1 + cl * n1
-            cl = cn
+        rel, e, ed = _mesh_harmonics(p, b, H, cw, sw)
         g = k * rel * (p[b + MESH.d0] - e) - k * e - p[b + MESH.c] * ed
         if g == 0.0:
             continue
@@ -234,27 +245,8 @@ def stage_cache(n_mesh: int) -> np.ndarray:
 @njit(cache=True, **NO_REFCOUNT)
 def _mesh_state(p, b, H, cw, sw):  # pragma: no cover - compiled
     """``(k(t), e, e')`` of the mesh row at ``b`` from the cosine and sine of its ``w t``
-    (004 Eq. (106)-(107), (112); angle addition for the phase and the harmonics)."""
-    w = p[b + MESH.w]
-    cg = p[b + MESH.cg]
-    sg = p[b + MESH.sg]
-    c1 = cw * cg + sw * sg  # cos(w t - 2 pi gamma)
-    n1 = sw * cg - cw * sg
-    cl = c1
-    sl = n1
-    rel = 0.0
-    e = p[b + MESH.te0]
-    ed = 0.0
-    ha = b + MESH_WIDTH
-    for l in range(H):
-        kl = p[ha + 2 * H + l]
-        pl = p[ha + 3 * H + l]
-        rel += p[ha + l] * cl + p[ha + H + l] * sl
-        e += kl * cl + pl * sl
-        ed += (l + 1) * w * (pl * cl - kl * sl)
-        cn = cl * c1 - sl * n1
-        sl = sl * c1 + cl * n1
-        cl = cn
+    (004 Eq. (106)-(107), (112))."""
+    rel, e, ed = _mesh_harmonics(p, b, H, cw, sw)
     return p[b + MESH.k] * (1.0 + rel), e, ed
 
 

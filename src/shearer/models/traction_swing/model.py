@@ -66,7 +66,6 @@ I_X4, I_X9 = 4, 9
 #: phase pi/2 of earlier versions the rear contact started 0.1 mm = ea deeper, a 34 kN
 #: kick); the two meshes are in antiphase
 MESH_PHASES = (0.0, math.pi)
-ROD_ORDER = ("ckx", "cks", "cmx", "cms")  # order of tie_rods.lengths / pretension
 
 
 @njit(cache=True)

@@ -34,6 +34,7 @@ from ...contact.fractal_normal import stiffness_for_load
 from ...contact.pin_clearance import liu_force_core
 from ...contact.ranging_arm import ranging_arm_stiffness
 from ...contact.tie_bar import machine_bars
+from ...contact.tie_rod import ROD_ORDER
 from ...errors import ConfigError
 from ...solvers import HHT, Newmark, SecondOrderSystem
 from ...solvers.forcing import table_force
@@ -51,9 +52,6 @@ from .matrices_generated import (
     stiffness_matrix,
 )
 from .parameters import VerticalPitchParameters
-
-ROD_ORDER = ("ckx", "cks", "cmx", "cms")
-
 
 #: the ground spring-dampers under the floor profile ([roughness]): element name, contact,
 #: track (0: the support parts' shoes on the conveyor's face-side plate; 1: the walking

@@ -8,6 +8,10 @@ Example
 >>> sol = solve(sys, Newmark(), TimeGrid(dt=1e-3, duration=1.0), q0=[1.0], v0=[0.0])
 >>> round(float(sol.q[-1, 0]), 4)   # one period of a 1 Hz oscillator
 1.0
+
+The kernels' modules (:mod:`.newmark`, :mod:`.runge_kutta`) are imported by the branch
+of :func:`solve` that uses them, so a Newmark run does not load the compiled
+Runge-Kutta kernels from numba's cache (about 0.04 s) and vice versa.
 """
 
 from __future__ import annotations
@@ -18,19 +22,6 @@ import numpy as np
 
 from ..errors import ConvergenceError, DivergenceError, SimulationError
 from .linalg import lu_factor_np
-from .newmark import newmark_kernel
-from .runge_kutta import (
-    DP_A,
-    DP_B,
-    DP_C,
-    DP_E,
-    DP_P,
-    RK4_A,
-    RK4_B,
-    RK4_C,
-    dopri_kernel,
-    erk_fixed_kernel,
-)
 from .settings import HHT, RK4, DormandPrince, Newmark, TimeGrid
 from .signatures import (
     constant_mass,
@@ -128,6 +119,8 @@ def solve(system, settings, grid: TimeGrid, q0=None, v0=None, y0=None) -> Soluti
                     f"{settings.name}: a state- or time-dependent mass matrix "
                     "(SecondOrderSystem.mass) is not supported by the Newmark/HHT kernel; "
                     "integrate it with RK4() or DormandPrince()")
+            from .newmark import newmark_kernel
+
             T, Q, V, A, info = newmark_kernel(
                 system.M, system.C, system.K, system.nonlinear, system.force,
                 system.params, q0, v0, float(grid.t0), float(grid.dt), grid.nsteps,
@@ -175,6 +168,8 @@ def solve(system, settings, grid: TimeGrid, q0=None, v0=None, y0=None) -> Soluti
 
     if isinstance(settings, RK4) or (isinstance(settings, DormandPrince)
                                      and not settings.adaptive):
+        from .runge_kutta import DP_A, DP_B, DP_C, RK4_A, RK4_B, RK4_C, erk_fixed_kernel
+
         if isinstance(settings, RK4):
             tab = (RK4_A, RK4_B, RK4_C)
         else:
@@ -186,6 +181,8 @@ def solve(system, settings, grid: TimeGrid, q0=None, v0=None, y0=None) -> Soluti
                  "steps": grid.nsteps}
         t_fail = grid.t0 + int(info[1]) * grid.dt
     elif isinstance(settings, DormandPrince):
+        from .runge_kutta import DP_A, DP_B, DP_E, DP_P, dopri_kernel
+
         dt_out = grid.dt * grid.save_every
         nout = grid.nsteps // grid.save_every
         T, Y, D, info, tinfo = dopri_kernel(

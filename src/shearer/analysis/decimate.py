@@ -18,7 +18,10 @@ folded. Applied symmetrically (zero phase: no delay), only at the samples kept
 (``taps`` multiply-adds per stored sample, compiled), with
 the history extended at both ends by its odd reflection about the end value (as
 :func:`scipy.signal.filtfilt` does), which keeps a linear trend through the ends.
-numpy and numba only: a run does not import scipy.signal.
+numpy and numba only: a run does not import scipy.signal. A float history with time
+first (the Datasets of a run) is filtered in place, all its columns in one pass, the
+reflections read where they fall instead of a padded copy (:func:`_thin_columns`, the
+same numbers as the padded copy).
 """
 
 from __future__ import annotations
@@ -53,6 +56,14 @@ def decimate(x: np.ndarray, stride: int, axis: int = 0) -> np.ndarray:
         return np.take(x, idx, axis=axis)
     h = lowpass_taps(stride)
     half = (h.size - 1) // 2
+    ax = axis % x.ndim
+    if (ax == 0 and x.dtype == np.float64 and x.flags.c_contiguous
+            and x.shape[0] - 1 >= half):
+        # the usual case (a float history, time first, longer than the half filter):
+        # every column at once, in place, the reflections read where they are needed
+        cols = x.reshape(x.shape[0], -1)  # a view, no copy
+        out = _thin_columns(cols, h, stride, idx.size)
+        return out.reshape((idx.size,) + x.shape[1:])
     v = np.ascontiguousarray(np.moveaxis(x, axis, -1), dtype=np.float64)
     n = v.shape[-1]
     if n < 2:
@@ -79,4 +90,39 @@ def _thin(rows, h, stride, k_n):
             for j in range(h.size):
                 acc += h[j] * rows[r, o + j]
             out[r, k] = acc
+    return out
+
+
+@njit(cache=True, nogil=True)
+def _thin_columns(x, h, stride, k_n):
+    """:func:`_thin` of the odd-reflected history of every column of ``x`` (time x
+    columns, ``x.shape[0] - 1 >= half``) without building the padded copy: the sample
+    ``i`` of the padded history is ``x[i]`` inside, ``2 x[0] - x[-i]`` before the start
+    and ``2 x[n-1] - x[2(n-1) - i]`` after the end (the values of the padded copy), and
+    each column's sum runs over the taps in the same order, so the same numbers."""
+    n, c_n = x.shape
+    half = (h.size - 1) // 2
+    out = np.zeros((k_n, c_n))
+    acc = np.empty(c_n)
+    for k in range(k_n):
+        acc[:] = 0.0
+        o = k * stride - half
+        if o >= 0 and o + h.size <= n:
+            for j in range(h.size):
+                hj = h[j]
+                for c in range(c_n):
+                    acc[c] += hj * x[o + j, c]
+        else:
+            for j in range(h.size):
+                hj = h[j]
+                i = o + j
+                for c in range(c_n):
+                    if i < 0:
+                        val = 2.0 * x[0, c] - x[-i, c]
+                    elif i > n - 1:
+                        val = 2.0 * x[n - 1, c] - x[2 * (n - 1) - i, c]
+                    else:
+                        val = x[i, c]
+                    acc[c] += hj * val
+        out[k, :] = acc
     return out

@@ -8,11 +8,22 @@ from __future__ import annotations
 from typing import Literal
 
 import numpy as np
-from numpy.typing import ArrayLike
+from numpy.typing import ArrayLike, NDArray
 
-from .spectra import Detrend, WindowSpec, _as_signal, _check_dt, _is_hann, _scaled_rfft, psd_welch
+from .spectra import (
+    Detrend,
+    WindowSpec,
+    _as_signal,
+    _check_dt,
+    _is_hann,
+    _scaled_rfft,
+    _welch,
+    default_nperseg,
+    psd_welch,
+)
 
-__all__ = ["dominant_frequency", "welch_peak_frequency"]
+__all__ = ["dominant_frequency", "dominant_frequencies", "welch_peak_frequency",
+           "welch_peak_frequencies"]
 
 PeakMethod = Literal["auto", "grandke", "parabolic"]
 
@@ -137,10 +148,12 @@ def dominant_frequency(
 
     nfft = pad * n
     freq, amp = _scaled_rfft(xs, dt, window, detrend, nfft)
-    # Undo the one-sided doubling of the interior bins: mag is |X|/sum(w) throughout, so
-    # the leakage of a DC offset into bin 1 is seen to descend from bin 0.
-    mag = amp.copy()
-    mag[1 : (-1 if nfft % 2 == 0 else None)] *= 0.5
+    return _spectrum_peak(freq, amp, float(np.max(np.abs(xs))), fmin, fmax, nfft, dt,
+                          method)
+
+
+def _band_bins(freq: NDArray[np.float64], fmin: float, fmax: float) -> NDArray[np.intp]:
+    """The bins of ``fmin <= f <= fmax`` without DC; ValueError when there are none."""
     band = (freq >= fmin) & (freq <= fmax)
     band[0] = False
     idx = np.flatnonzero(band)
@@ -149,13 +162,29 @@ def dominant_frequency(
             f"no spectral bin in [{fmin}, {fmax}] Hz (bin spacing {freq[1]:.6g} Hz); "
             "widen the band or use a longer record"
         )
+    return idx
+
+
+def _spectrum_peak(
+    freq: NDArray[np.float64], amp: NDArray[np.float64], xmax: float, fmin: float,
+    fmax: float, nfft: int, dt: float, method: PeakMethod, idx: NDArray[np.intp] | None = None,
+) -> float:
+    """The refined peak of :func:`dominant_frequency` from the one-sided amplitude
+    spectrum ``amp`` (of a signal whose largest magnitude is ``xmax``); ``idx``: the
+    band's bins where already known."""
+    # Undo the one-sided doubling of the interior bins: mag is |X|/sum(w) throughout, so
+    # the leakage of a DC offset into bin 1 is seen to descend from bin 0.
+    mag = amp.copy()
+    mag[1 : (-1 if nfft % 2 == 0 else None)] *= 0.5
+    if idx is None:
+        idx = _band_bins(freq, fmin, fmax)
     # Candidates: local maxima of the spectrum (so that neither the skirt of a DC offset
     # nor the flank of a stronger peak outside the band is taken); else the band maximum.
     right = np.append(mag[1:], -np.inf)
     is_peak = (mag[idx] > mag[idx - 1]) & (mag[idx] >= right[idx])
     cand = idx[is_peak] if np.any(is_peak) else idx
     k = int(cand[np.argmax(mag[cand])])
-    if mag[k] <= 1e-12 * np.max(np.abs(xs)) or mag[k] == 0.0:
+    if mag[k] <= 1e-12 * xmax or mag[k] == 0.0:
         raise _NoOscillationError("signal has no oscillating content in the search band")
     if k >= mag.size - 1:  # Nyquist bin (or last bin): no right neighbour to use
         return float(freq[k])
@@ -196,10 +225,14 @@ def welch_peak_frequency(
     if xs.size < 4:
         return float("nan")
     ps = psd_welch(xs, dt, nperseg=nperseg)
-    f, p = ps.freq, ps.psd
     fmax = 0.5 / dt if fmax is None else float(fmax)
     if float(fmin) < 0.0 or fmax <= float(fmin):
         raise ValueError(f"need 0 <= fmin < fmax, got fmin={fmin}, fmax={fmax}")
+    return _psd_peak(ps.freq, ps.psd, fmin, fmax)
+
+
+def _psd_peak(f: NDArray[np.float64], p: NDArray[np.float64], fmin, fmax: float) -> float:
+    """The refined peak of :func:`welch_peak_frequency` from the PSD ``p`` at ``f``."""
     band = (f >= fmin) & (f <= fmax)
     band[0] = False
     idx = np.flatnonzero(band)
@@ -214,3 +247,66 @@ def welch_peak_frequency(
     delta = float(np.clip(_parabolic_offset(p[k - 1], p[k], p[k + 1]), -0.5, 0.5))
     return float(f[k] + delta * (f[1] - f[0]))
 
+
+
+# --------------------------------------------------------------------------- many rows
+def _as_rows(x: ArrayLike) -> NDArray[np.float64]:
+    """``x`` as a finite 2-D float array of at least one row (the rows are the signals)."""
+    arr = np.asarray(x, dtype=float)
+    if arr.ndim != 2 or arr.shape[0] == 0 or arr.shape[1] == 0:
+        raise ValueError(f"x must be a non-empty 2-D array (signals x samples), "
+                         f"got shape {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise ValueError("x contains NaN or infinite values")
+    return arr
+
+
+def dominant_frequencies(
+    x: ArrayLike, dt: float, fmin: float = 0.0, fmax: float | None = None
+) -> NDArray[np.float64]:
+    """``dominant_hz`` of :func:`shearer.analysis.summary_stats` for every row of ``x``
+    (signals x samples): :func:`dominant_frequency` with its defaults (Hann window, mean
+    removed, no padding, Grandke's estimate), NaN for a row without oscillating content
+    or a record shorter than 4 samples. The same numbers as row by row, with one
+    detrend, one window and one FFT call for all the rows."""
+    xs = _as_rows(x)
+    dt = _check_dt(dt)
+    rows, n = xs.shape
+    out = np.full(rows, np.nan)
+    if n < 4:
+        return out
+    fmax = 0.5 / dt if fmax is None else float(fmax)
+    fmin = float(fmin)
+    if fmin < 0.0 or fmax <= fmin:
+        raise ValueError(f"need 0 <= fmin < fmax, got fmin={fmin}, fmax={fmax}")
+    freq, amp = _scaled_rfft(xs, dt, "hann", "mean", n)
+    idx = _band_bins(freq, fmin, fmax)
+    xmax = np.max(np.abs(xs), axis=1)
+    for r in range(rows):
+        try:
+            out[r] = _spectrum_peak(freq, amp[r], float(xmax[r]), fmin, fmax, n, dt,
+                                    "grandke", idx)
+        except _NoOscillationError:
+            pass
+    return out
+
+
+def welch_peak_frequencies(
+    x: ArrayLike, dt: float, fmin: float = 0.0, fmax: float | None = None,
+    nperseg: int | None = None,
+) -> NDArray[np.float64]:
+    """:func:`welch_peak_frequency` of every row of ``x`` (signals x samples), the same
+    numbers as row by row, with one FFT call for the segments of all the rows."""
+    xs = _as_rows(x)
+    dt = _check_dt(dt)
+    rows, n = xs.shape
+    if n < 4:
+        return np.full(rows, np.nan)
+    nperseg = default_nperseg(n) if nperseg is None else int(nperseg)
+    if not 1 <= nperseg <= n:
+        raise ValueError(f"nperseg must be between 1 and len(x) = {n}, got {nperseg}")
+    fmax = 0.5 / dt if fmax is None else float(fmax)
+    if float(fmin) < 0.0 or fmax <= float(fmin):
+        raise ValueError(f"need 0 <= fmin < fmax, got fmin={fmin}, fmax={fmax}")
+    f, pxx = _welch(xs, dt, nperseg, "hann", "mean")
+    return np.array([_psd_peak(f, pxx[r], fmin, fmax) for r in range(rows)])

@@ -35,7 +35,9 @@ from .peaks import (  # noqa: F401 (re-exported)
     _grandke_offset,
     _NoOscillationError,
     _parabolic_offset,
+    dominant_frequencies,
     dominant_frequency,
+    welch_peak_frequencies,
     welch_peak_frequency,
 )
 from .spectra import (  # noqa: F401 (re-exported)

@@ -187,8 +187,10 @@ class PowerSpectrum(_OneSided):
 def _scaled_rfft(
     x: NDArray[np.float64], dt: float, window: WindowSpec, detrend: Detrend, nfft: int
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """Coherent-gain-corrected one-sided amplitude spectrum of ``x`` with ``nfft`` points."""
-    n = x.size
+    """Coherent-gain-corrected one-sided amplitude spectrum of ``x`` with ``nfft`` points;
+    ``x`` of shape ``(..., n)``: the spectrum of every row along the last axis at once
+    (the same numbers as row by row)."""
+    n = x.shape[-1]
     w = _window(window, n)
     gain = w.sum()
     if gain == 0.0:
@@ -196,9 +198,9 @@ def _scaled_rfft(
     spec = np.abs(rfft(_detrend(x, detrend) * w, n=nfft)) / gain  # Rader for a prime nfft
     # One-sided: double every bin except DC and (for even nfft) the Nyquist bin.
     if nfft % 2 == 0:
-        spec[1:-1] *= 2.0
+        spec[..., 1:-1] *= 2.0
     else:
-        spec[1:] *= 2.0
+        spec[..., 1:] *= 2.0
     return np.fft.rfftfreq(nfft, d=dt), spec
 
 
@@ -295,11 +297,21 @@ def psd_welch(
     if not 1 <= nperseg <= n:
         raise ValueError(f"nperseg must be between 1 and len(x) = {n}, got {nperseg}")
     _detrend_type(detrend)  # checked before any work
+    freq, pxx = _welch(xs, dt, nperseg, window, detrend)
+    return PowerSpectrum(freq=freq, psd=pxx)
+
+
+def _welch(
+    x: NDArray[np.float64], dt: float, nperseg: int, window: WindowSpec, detrend: Detrend
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """The frequencies and the Welch PSD of :func:`psd_welch` (arguments checked there)
+    of ``x`` of shape ``(..., n)``: of every row along the last axis at once, one FFT
+    call for all the segments of all the rows (the same numbers as row by row)."""
     win = _window(window, nperseg)
     step = nperseg - nperseg // 2  # scipy's default overlap, nperseg // 2 samples
-    segments = np.lib.stride_tricks.sliding_window_view(xs, nperseg)[::step]
+    segments = np.lib.stride_tricks.sliding_window_view(x, nperseg, axis=-1)[..., ::step, :]
     spec = np.fft.rfft(_detrend(segments, detrend) * win, n=nperseg, axis=-1)
     pxx = (np.conjugate(spec) * spec).real * (dt / float(np.sum(win * win)))
-    pxx[:, 1 : (-1 if nperseg % 2 == 0 else None)] *= 2.0  # one-sided
-    return PowerSpectrum(freq=np.fft.rfftfreq(nperseg, d=dt), psd=pxx.mean(axis=0))
+    pxx[..., 1 : (-1 if nperseg % 2 == 0 else None)] *= 2.0  # one-sided
+    return np.fft.rfftfreq(nperseg, d=dt), pxx.mean(axis=-2)
 

@@ -5,10 +5,16 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from ..analysis import mean_abs, peak_to_peak, rms, summary_stats, welch_peak_frequency
+from ..analysis import (
+    dominant_frequencies,
+    mean_abs,
+    peak_to_peak,
+    rms,
+    welch_peak_frequencies,
+)
 
-#: DOFs of at least this many steady samples have their acceleration statistics computed
-#: in two threads (numpy's FFT releases the GIL; the numbers are the same)
+#: windows of at least this many samples have their spectra computed in two threads, a
+#: half of the DOFs each (numpy's FFT releases the GIL; the numbers are the same)
 THREADED_SAMPLES = 20_000
 #: band of ``welch_hz``, Hz: the machine's structural modes and drum-load lines (000 Table
 #: 6 and 001 Table 7 report 8-18 Hz), below the local contact modes of the pins and
@@ -17,14 +23,20 @@ THREADED_SAMPLES = 20_000
 WELCH_BAND = (0.5, 100.0)
 
 
-def _displacement_stats(q: np.ndarray) -> dict[str, float]:
-    """mean, mean_abs, rms and p2p of :func:`shearer.analysis.summary_stats` (the same
-    functions, the same numbers) without its dominant frequency, which the summary does
-    not use for the displacement (one FFT per DOF saved)."""
-    if not np.all(np.isfinite(q)):
+def _row_stats(x: np.ndarray) -> dict[str, list[float]]:
+    """mean, mean_abs, rms and p2p of every row of ``x`` (DOF x samples): the functions
+    of :func:`shearer.analysis.summary_stats` on each contiguous row, the same numbers."""
+    if not np.all(np.isfinite(x)):
         raise ValueError("x contains NaN or infinite values")
-    return {"mean": float(np.mean(q)), "mean_abs": mean_abs(q), "rms": rms(q),
-            "p2p": peak_to_peak(q)}
+    return {"mean": [float(np.mean(r)) for r in x], "mean_abs": [mean_abs(r) for r in x],
+            "rms": [rms(r) for r in x], "p2p": [peak_to_peak(r) for r in x]}
+
+
+def _frequencies(a: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """``dominant_hz`` (above 0.5 Hz) and ``welch_hz`` (in :data:`WELCH_BAND`) of every
+    row of ``a``, each with one FFT call for all the rows."""
+    return (dominant_frequencies(a, dt, fmin=0.5),
+            welch_peak_frequencies(a, dt, *WELCH_BAND))
 
 
 def steady_summary(sol, names, units, steady_start: float) -> pd.DataFrame:
@@ -33,33 +45,38 @@ def steady_summary(sol, names, units, steady_start: float) -> pd.DataFrame:
     000 Fig. 9 / 001 Fig. 8), and the dominant frequency (``dominant_hz``: the peak of the
     window's amplitude spectrum, above 0.5 Hz; ``welch_hz``: the peak of its smoothed
     Welch PSD in :data:`WELCH_BAND`, :func:`shearer.analysis.welch_peak_frequency`), mean
-    and rms of the acceleration."""
+    and rms of the acceleration.
+
+    The statistics of each DOF are those of :func:`shearer.analysis.summary_stats` and
+    :func:`shearer.analysis.welch_peak_frequency` on its column; they are computed on the
+    window transposed once to DOF x samples (contiguous rows), the spectra of all the
+    DOFs with one detrend, window and FFT call (:func:`shearer.analysis.
+    dominant_frequencies`, :func:`shearer.analysis.welch_peak_frequencies`), the same
+    numbers as DOF by DOF."""
     m = sol.t >= steady_start
     dt = float(sol.t[1] - sol.t[0])
-
-    def acc_of(i):
-        a = sol.a[m, i]
-        return {**summary_stats(a, dt, fmin=0.5),
-                "welch_hz": welch_peak_frequency(a, dt, *WELCH_BAND)}
-
-    if len(names) > 1 and np.count_nonzero(m) >= THREADED_SAMPLES:
+    n = len(names)
+    a = np.ascontiguousarray(np.asarray(sol.a[m, :n], dtype=float).T)
+    acc = _row_stats(a)  # (checks the accelerations first, as summary_stats did)
+    if n > 1 and a.shape[1] >= THREADED_SAMPLES:
         from concurrent.futures import ThreadPoolExecutor
 
+        half = (n + 1) // 2
         with ThreadPoolExecutor(2) as pool:
-            accs = list(pool.map(acc_of, range(len(names))))
+            parts = list(pool.map(lambda rows: _frequencies(rows, dt), (a[:half], a[half:])))
+        dom = np.concatenate([parts[0][0], parts[1][0]])
+        welch = np.concatenate([parts[0][1], parts[1][1]])
     else:
-        accs = [acc_of(i) for i in range(len(names))]
-    rows = []
-    for i, d in enumerate(names):
-        q = np.asarray(sol.q[m, i], dtype=float)
-        st = _displacement_stats(q)
-        acc = accs[i]
-        rows.append({"dof": d, "unit": units[i], "mean": st["mean"],
-                     "mean_abs": st["mean_abs"], "rms": st["rms"], "p2p": st["p2p"],
-                     "avg_vibration": float(np.mean(np.abs(q - q.mean()))),
-                     "dominant_hz": acc["dominant_hz"], "welch_hz": acc["welch_hz"],
-                     "acc_mean": acc["mean"], "acc_rms": acc["rms"]})
-    return pd.DataFrame(rows)
+        dom, welch = _frequencies(a, dt)
+    q = np.ascontiguousarray(np.asarray(sol.q[m, :n], dtype=float).T)
+    st = _row_stats(q)
+    avg = [float(np.mean(np.abs(r - r.mean()))) for r in q]
+    return pd.DataFrame({
+        "dof": list(names), "unit": list(units), "mean": st["mean"],
+        "mean_abs": st["mean_abs"], "rms": st["rms"], "p2p": st["p2p"],
+        "avg_vibration": avg, "dominant_hz": [float(v) for v in dom],
+        "welch_hz": [float(v) for v in welch], "acc_mean": acc["mean"],
+        "acc_rms": acc["rms"]})
 
 
 def modal_shares(M: np.ndarray, K: np.ndarray):

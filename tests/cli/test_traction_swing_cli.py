@@ -19,6 +19,8 @@ def test_run_writes_result_and_summary(tmp_path):
     assert list(s.dof) == ["beta1", "gamma2", "eta_z3", "x3", "x4", "x5", "x6", "x7", "x8",
                            "x9", "eta_z7", "gamma10", "beta11"]
     assert {"unit", "mean", "mean_abs", "rms", "p2p", "dominant_hz"} <= set(s.columns)
+    header = next(line.split() for line in r.output.splitlines() if line.split()[:1] == ["dof"])
+    assert header[:2] == ["dof", "unit"]  # the printed mean, rms, p2p are in the DOF's unit
     with xr.open_dataset(out / "result.nc", engine="h5netcdf") as ds:
         # 20,001 steps of 0.1 ms, stored at the default 1 kHz: every 10th
         assert ds.displacement.shape == (2001, 13) and ds.attrs["output_stride"] == 10

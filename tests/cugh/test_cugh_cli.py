@@ -31,6 +31,8 @@ def test_run_cugh_writes_the_platforms_files(tmp_path, coarse_run):
     for name in ("result.nc", "summary.csv", "manifest.json", "acceleration.png", "psd.png",
                  "hole_forces.png", "dominant_frequencies.csv", "housing_modes.csv"):
         assert (out / name).is_file(), name
+    header = next(line.split() for line in r.output.splitlines() if line.split()[:1] == ["dof"])
+    assert "unit" not in header and "m/s^2" in header  # the columns state their unit
     manifest = json.loads((out / "manifest.json").read_text())
     assert manifest["model"] == "cugh"
     with xr.open_dataset(out / "result.nc") as ds:

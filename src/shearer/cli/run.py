@@ -84,9 +84,10 @@ def option_overrides(model, values: dict) -> dict:
 
 
 def _print_summary(model, summary) -> None:
-    table = Table("dof", "unit", *(h for _, h, _ in model.printed), box=None)
+    unit = ("unit",) if model.print_unit else ()
+    table = Table("dof", *unit, *(h for _, h, _ in model.printed), box=None)
     for r in summary.to_dict("records"):
-        table.add_row(plain(r["dof"]), plain(r["unit"]),
+        table.add_row(plain(r["dof"]), *(plain(r["unit"]) for _ in unit),
                       *(format(r[c], f) if c in r else "" for c, _, f in model.printed))
     out_console.print(table)
     if "settled" in summary and (summary["settled"] == 0).any():

@@ -38,6 +38,7 @@ class CughComposite(Composite):
     spectra = ("planetary_z", "spur_z")
     output_rate = "full"  # the 10 kHz transient grid: the PSD's content reaches 2-4 kHz
     printed = (("acc_rms", "acc rms m/s^2", ".3e"), ("acc_peak", "acc peak m/s^2", ".3e"))
+    print_unit = False  # the sensors' DOF unit is m; the printed columns are m/s^2
     options = (
         Option("speed", "condition.traction_speed", "traction speed, m/min", unit="m/min",
                minimum=0.0),

@@ -201,6 +201,9 @@ class Model:
     printed: ClassVar[tuple[tuple[str, str, str], ...]] = (
         ("mean", "mean", ".3e"), ("rms", "rms", ".3e"), ("p2p", "p2p", ".3e"),
         ("dominant_hz", "dominant Hz (acc.)", ".2f"))
+    #: print the DOF's unit beside ``printed`` (False where every printed column states
+    #: its own unit, e.g. accelerations of a displacement DOF)
+    print_unit: ClassVar[bool] = True
 
     # --- configuration --------------------------------------------------------------
     def load(self, preset: str | None = None, config=None, overrides: dict | None = None):

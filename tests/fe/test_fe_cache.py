@@ -54,3 +54,31 @@ def test_cache_off(tmp_path, monkeypatch):
     run = prepare(size=SIZE, order=1)
     assert run.cache_key is None
     assert "cached" not in run.modes(3).timings
+
+
+def test_prune_keeps_the_cache_under_its_limit_least_recently_used_first(tmp_path):
+    """Entries of 1 MB each, a 2.5 MB limit; the entry read last survives
+    an older unread one, the entry just written is never deleted."""
+    import os
+
+    from shearer.fe.housing import _save, _used, prune_cache
+
+    blob = np.zeros(125_000)  # 1 MB
+    names = [tmp_path / f"modes-{i}.npz" for i in range(3)]
+    for i, p in enumerate(names):
+        np.savez(p, a=blob)
+        os.utime(p, (1000.0 + i, 1000.0 + i))  # written in this order
+    assert prune_cache(tmp_path, limit_mb=10) == 0  # under the limit: nothing goes
+    _used(names[0])  # the oldest is read again: now the most recent
+    assert prune_cache(tmp_path, limit_mb=2.5) == 1
+    assert [p.exists() for p in names] == [True, False, True]
+    os.environ["SHEARER_FE_CACHE_MB"] = "1.5"
+    try:
+        new = tmp_path / "mesh-new.npz"
+        _save(new, a=blob)  # writing prunes: only the new entry fits
+    finally:
+        del os.environ["SHEARER_FE_CACHE_MB"]
+    assert new.exists() and sorted(tmp_path.glob("*.npz")) == [new]
+    (tmp_path / "other.txt").write_text("x" * 3_000_000)  # not a cache entry:
+    assert prune_cache(tmp_path, limit_mb=1.5) == 0  # neither counted nor deleted
+    assert new.exists() and (tmp_path / "other.txt").exists()

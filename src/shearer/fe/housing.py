@@ -144,9 +144,15 @@ def _gmsh_version() -> str:
         return "unknown"
 
 
+CACHE_MB = 2048
+"""Default size limit of the FE disk cache, MB (``$SHEARER_FE_CACHE_MB``): a P2 housing's
+30 modes take 30-45 MB, so about fifty housings."""
+
+
 def _save(path: Path, **arrays) -> None:
     """Write an npz atomically (a temporary name, then a rename); a full disk or a
-    read-only folder leaves no cache entry and no error."""
+    read-only folder leaves no cache entry and no error. Then the least recently used
+    entries go until the cache is under its size limit (:func:`prune_cache`)."""
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
     try:
         with open(tmp, "wb") as fh:
@@ -154,6 +160,49 @@ def _save(path: Path, **arrays) -> None:
         os.replace(tmp, path)
     except OSError:
         tmp.unlink(missing_ok=True)
+        return
+    prune_cache(path.parent, keep=path)
+
+
+def _used(path: Path) -> None:
+    """Mark a cache entry as used (its modification time: the order of pruning)."""
+    try:
+        os.utime(path)
+    except OSError:
+        pass
+
+
+def prune_cache(root: Path, limit_mb: float | None = None, keep: Path | None = None) -> int:
+    """Delete the least recently used entries (``mesh-*.npz``, ``modes-*.npz``) of the
+    cache folder ``root`` until it holds at most ``limit_mb`` (default
+    ``$SHEARER_FE_CACHE_MB``, else :data:`CACHE_MB`); ``keep`` is never deleted. Returns
+    the number of entries deleted."""
+    if limit_mb is None:
+        try:
+            limit_mb = float(os.environ.get("SHEARER_FE_CACHE_MB", CACHE_MB))
+        except ValueError:
+            limit_mb = CACHE_MB
+    entries = []
+    for f in [*root.glob("mesh-*.npz"), *root.glob("modes-*.npz")]:
+        try:
+            st = f.stat()
+        except OSError:
+            continue
+        entries.append((st.st_mtime, st.st_size, f))
+    total = sum(size for _, size, _ in entries)
+    deleted = 0
+    for _, size, f in sorted(entries, key=lambda e: e[0]):
+        if total <= limit_mb * 1e6:
+            break
+        if keep is not None and f == keep:
+            continue
+        try:
+            f.unlink()
+        except OSError:
+            continue
+        total -= size
+        deleted += 1
+    return deleted
 
 
 def _save_housing_mesh(path: Path, h: Housing) -> None:
@@ -170,6 +219,7 @@ def _load_housing_mesh(path: Path, s) -> Housing | None:
             cad = z["cad"]
     except (OSError, KeyError, ValueError):
         return None
+    _used(path)
     holes = holes_of(s)
     return Housing(mesh, {h.name: h for h in holes}, sensor_points(s), float(cad[0]),
                    tuple(float(c) for c in cad[1:]), s)
@@ -184,6 +234,7 @@ def _load_modes(path: Path, n_dofs: int) -> Modes | None:
         return None
     if shapes.shape[0] != n_dofs:
         return None
+    _used(path)
     timings = meta["timings"] | {"cached": 1.0}
     return Modes(omega2, shapes, rigid, meta["factoriser"], timings)
 

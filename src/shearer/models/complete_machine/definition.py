@@ -21,13 +21,10 @@ reads):
 
 from __future__ import annotations
 
-from ..base import Dof, Model, Option, Output, Simulation, lazy, quantity_text
+from ..base import Dof, Model, Output, Simulation, lazy
+from ..options import DEPTH, HARDNESS, OBLIQUE, SEED, SPEED, START_DEPTH
 
 PAPER = "004_b050cfbeeb357ad9.txt"
-
-
-def _oblique(value) -> dict:
-    return {"excitation.oblique_angle": quantity_text(value, "deg")}
 
 
 class CompleteMachineModel(Model):
@@ -40,19 +37,7 @@ class CompleteMachineModel(Model):
     spectra = ("y_lc", "x_lc")
     printed = (("mean", "mean", ".3e"), ("rms", "rms", ".3e"), ("p2p", "p2p", ".3e"),
                ("dominant_hz", "dominant Hz (acc.)", ".2f"))
-    options = (
-        Option("speed", "condition.traction_speed", "traction speed, m/min", unit="m/min",
-               minimum=0.0),
-        Option("depth", "condition.depth", "cutting depth, m (or with a unit, '600 mm')",
-               unit="m", minimum=0.0),
-        Option("oblique", None, "oblique (sump-in) cutting at this angle, deg (004 Eq. (32)); "
-               "0: straight line cutting", kind="quantity", to_overrides=_oblique),
-        Option("start-depth", "excitation.oblique_start_depth", "oblique cutting: depth at "
-               "t = 0, m (or with a unit, '300 mm'); it grows to --depth", unit="m",
-               minimum=0.0),
-        Option("hardness", "condition.hardness", "coal hardness f", kind="float"),
-        Option("seed", "stochastic.seed", "random seed of the loads", kind="int"),
-    )
+    options = (SPEED, DEPTH, OBLIQUE, START_DEPTH, HARDNESS, SEED)
 
     def physics(self, settings):
         from .model import CompleteMachine

@@ -16,7 +16,8 @@ import math
 from typing import TYPE_CHECKING
 
 from ...errors import ConfigError
-from ..base import Model, Option, Output, Simulation, lazy, quantity_text
+from ..base import Model, Output, Simulation, lazy
+from ..options import DEPTH, HARDNESS, OBLIQUE, SEED, SPEED
 
 if TYPE_CHECKING:
     import numpy as np
@@ -284,26 +285,13 @@ class PlanetaryStageModel(GearModel):
                 *[("stage", m.name, m.frequency) for m in gs.meshes]]
 
 
-def _oblique(value) -> dict:
-    return {"excitation.oblique_angle": quantity_text(value, "deg")}
-
-
 class GearTrainModel(GearModel):
     name = "gear-train"
     title = "MG500/1180WD cutting-unit gear train: two spur, two planetary stages (paper 004)"
     default_preset = "mg500-1180wd-gear-train"
     schema = lazy("shearer.models.gear_train.config:GearTrainConfig")
     spectra = ("g1_y", "pl1_ring_y")
-    options = (
-        Option("speed", "condition.traction_speed", "traction speed, m/min", unit="m/min",
-               minimum=0.0),
-        Option("depth", "condition.depth", "cutting depth, m (or with a unit, '600 mm')",
-               unit="m", minimum=0.0),
-        Option("oblique", None, "oblique (sump-in) cutting at this angle, deg (004 Eq. (32)); "
-               "0: straight cutting", kind="quantity", to_overrides=_oblique),
-        Option("hardness", "condition.hardness", "coal hardness f", kind="float"),
-        Option("seed", "stochastic.seed", "random seed of the loads", kind="int"),
-    )
+    options = (SPEED, DEPTH, OBLIQUE, HARDNESS, SEED)
 
     def required(self):
         return ()

@@ -6,16 +6,11 @@ DOFs, compiled system and outputs of the 13-DOF model of 000 Eq. (3): the physic
 
 from __future__ import annotations
 
-from ..base import Dof, Model, Option, Output, Simulation, lazy
+from ..base import Dof, Model, Output, Simulation, lazy
+from ..options import HARDNESS, PITCH, SEED, SPEED
 
 #: options of both 13-DOF machine models: the operating condition and the load seed
-MACHINE_OPTIONS = (
-    Option("speed", "condition.traction_speed", "traction speed, m/min", unit="m/min",
-           minimum=0.0),
-    Option("hardness", "condition.hardness", "coal hardness f", kind="float"),
-    Option("pitch", "operation.pitch", "pitch angle, deg", unit="deg"),
-    Option("seed", "stochastic.seed", "random seed of the loads", kind="int"),
-)
+MACHINE_OPTIONS = (SPEED, HARDNESS, PITCH, SEED)
 
 
 class MachineModel(Model):

@@ -21,6 +21,7 @@ linear detrend, so a run does not pay for it (issue 12).
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, fields
 from typing import Literal
 
@@ -86,12 +87,21 @@ def hann(n: int) -> NDArray[np.float64]:
     return w[:-1]
 
 
+@functools.lru_cache(maxsize=8)
+def _hann_cached(n: int) -> NDArray[np.float64]:
+    """:func:`hann` ``(n)``, computed once per length (read-only): a run's summary takes
+    the spectra of every DOF over the same window length (issue 12)."""
+    w = hann(n)
+    w.setflags(write=False)
+    return w
+
+
 def _window(window: WindowSpec, n: int) -> NDArray[np.float64]:
     """Periodic window of length ``n``; ``None`` or ``"boxcar"`` gives ones."""
     if window is None or (isinstance(window, str) and window.lower() in _BOXCAR):
         return np.ones(n)
     if _is_hann(window):
-        return hann(n)
+        return _hann_cached(n)
     import scipy.signal as sps  # another window: scipy's
 
     return np.asarray(sps.get_window(window, n, fftbins=True), dtype=float)

@@ -13,8 +13,8 @@ from ..analysis import (
     welch_peak_frequencies,
 )
 
-#: windows of at least this many samples have their spectra computed in two threads, a
-#: half of the DOFs each (numpy's FFT releases the GIL; the numbers are the same)
+#: windows of at least this many samples have the statistics of their DOFs computed in
+#: two threads (numpy's FFT releases the GIL; the numbers are the same)
 THREADED_SAMPLES = 20_000
 #: band of ``welch_hz``, Hz: the machine's structural modes and drum-load lines (000 Table
 #: 6 and 001 Table 7 report 8-18 Hz), below the local contact modes of the pins and
@@ -23,20 +23,10 @@ THREADED_SAMPLES = 20_000
 WELCH_BAND = (0.5, 100.0)
 
 
-def _row_stats(x: np.ndarray) -> dict[str, list[float]]:
-    """mean, mean_abs, rms and p2p of every row of ``x`` (DOF x samples): the functions
-    of :func:`shearer.analysis.summary_stats` on each contiguous row, the same numbers."""
-    if not np.all(np.isfinite(x)):
-        raise ValueError("x contains NaN or infinite values")
-    return {"mean": [float(np.mean(r)) for r in x], "mean_abs": [mean_abs(r) for r in x],
-            "rms": [rms(r) for r in x], "p2p": [peak_to_peak(r) for r in x]}
-
-
-def _frequencies(a: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
-    """``dominant_hz`` (above 0.5 Hz) and ``welch_hz`` (in :data:`WELCH_BAND`) of every
-    row of ``a``, each with one FFT call for all the rows."""
-    return (dominant_frequencies(a, dt, fmin=0.5),
-            welch_peak_frequencies(a, dt, *WELCH_BAND))
+def _stats(x: np.ndarray) -> tuple[float, float, float, float]:
+    """mean, mean_abs, rms and p2p of :func:`shearer.analysis.summary_stats` (the same
+    functions, the same numbers) of a contiguous finite record."""
+    return float(np.mean(x)), mean_abs(x), rms(x), peak_to_peak(x)
 
 
 def steady_summary(sol, names, units, steady_start: float) -> pd.DataFrame:
@@ -47,36 +37,43 @@ def steady_summary(sol, names, units, steady_start: float) -> pd.DataFrame:
     Welch PSD in :data:`WELCH_BAND`, :func:`shearer.analysis.welch_peak_frequency`), mean
     and rms of the acceleration.
 
-    The statistics of each DOF are those of :func:`shearer.analysis.summary_stats` and
-    :func:`shearer.analysis.welch_peak_frequency` on its column; they are computed on the
-    window transposed once to DOF x samples (contiguous rows), the spectra of all the
-    DOFs with one detrend, window and FFT call (:func:`shearer.analysis.
-    dominant_frequencies`, :func:`shearer.analysis.welch_peak_frequencies`), the same
-    numbers as DOF by DOF."""
+    The numbers are those of :func:`shearer.analysis.summary_stats` and
+    :func:`shearer.analysis.welch_peak_frequency` on each DOF's column; the spectra by
+    :func:`shearer.analysis.dominant_frequencies` and
+    :func:`shearer.analysis.welch_peak_frequencies` (the same numbers, the Hann windows
+    computed once), one DOF at a time: a call for all the DOFs at once needs about 200 MB
+    of fresh memory for a 20 s run, whose page faults cost more (0.4-0.7 s of system
+    time in a fresh process) than the calls it saves."""
     m = sol.t >= steady_start
     dt = float(sol.t[1] - sol.t[0])
-    n = len(names)
-    a = np.ascontiguousarray(np.asarray(sol.a[m, :n], dtype=float).T)
-    acc = _row_stats(a)  # (checks the accelerations first, as summary_stats did)
-    if n > 1 and a.shape[1] >= THREADED_SAMPLES:
+
+    def dof_of(i):
+        a = np.ascontiguousarray(sol.a[m, i], dtype=float)
+        if not np.all(np.isfinite(a)):
+            raise ValueError("x contains NaN or infinite values")
+        rows = a[None, :]
+        acc = (*_stats(a), float(dominant_frequencies(rows, dt, fmin=0.5)[0]),
+               float(welch_peak_frequencies(rows, dt, *WELCH_BAND)[0]))
+        q = np.ascontiguousarray(sol.q[m, i], dtype=float)
+        if not np.all(np.isfinite(q)):
+            raise ValueError("x contains NaN or infinite values")
+        return (*_stats(q), float(np.mean(np.abs(q - q.mean()))), *acc)
+
+    if len(names) > 1 and np.count_nonzero(m) >= THREADED_SAMPLES:
         from concurrent.futures import ThreadPoolExecutor
 
-        half = (n + 1) // 2
         with ThreadPoolExecutor(2) as pool:
-            parts = list(pool.map(lambda rows: _frequencies(rows, dt), (a[:half], a[half:])))
-        dom = np.concatenate([parts[0][0], parts[1][0]])
-        welch = np.concatenate([parts[0][1], parts[1][1]])
+            rows = list(pool.map(dof_of, range(len(names))))
     else:
-        dom, welch = _frequencies(a, dt)
-    q = np.ascontiguousarray(np.asarray(sol.q[m, :n], dtype=float).T)
-    st = _row_stats(q)
-    avg = [float(np.mean(np.abs(r - r.mean()))) for r in q]
+        rows = [dof_of(i) for i in range(len(names))]
+    cols = ("mean", "mean_abs", "rms", "p2p", "avg_vibration", "acc_mean", "acc_mean_abs",
+            "acc_rms", "acc_p2p", "dominant_hz", "welch_hz")
+    table = dict(zip(cols, zip(*rows, strict=True), strict=True)) if rows else {
+        c: () for c in cols}
     return pd.DataFrame({
-        "dof": list(names), "unit": list(units), "mean": st["mean"],
-        "mean_abs": st["mean_abs"], "rms": st["rms"], "p2p": st["p2p"],
-        "avg_vibration": avg, "dominant_hz": [float(v) for v in dom],
-        "welch_hz": [float(v) for v in welch], "acc_mean": acc["mean"],
-        "acc_rms": acc["rms"]})
+        "dof": list(names), "unit": list(units),
+        **{c: list(table[c]) for c in ("mean", "mean_abs", "rms", "p2p", "avg_vibration",
+                                       "dominant_hz", "welch_hz", "acc_mean", "acc_rms")}})
 
 
 def modal_shares(M: np.ndarray, K: np.ndarray):

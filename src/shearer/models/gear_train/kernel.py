@@ -76,22 +76,32 @@ def pack_meshes(meshes, table, d0=None, tangents: bool = True
 
 
 @njit(cache=True, **NO_REFCOUNT)
-def _error(p, ha, H, c1, n1, e0, w):  # pragma: no cover - compiled
-    """(e, e') of 004 Eq. (112) from the harmonics at ``ha + 2 H``, ``ha + 3 H`` (cosine
-    and sine of the mesh angle ``c1``, ``n1``), as in :func:`mesh_force`."""
+def _mesh_harmonics(p, b, H, cw, sw):  # pragma: no cover - compiled
+    """``(sum of the stiffness harmonics / k_m, e, e')`` of the mesh row at ``b`` from the
+    cosine and sine of its ``w t`` (004 Eq. (106)-(107), (112); angle addition for the
+    phase and the harmonics): one loop for the split (:func:`mesh_force`,
+    :func:`mesh_nonlinear`) and the explicit (:func:`mesh_explicit`) laws."""
+    w = p[b + MESH.w]
+    cg = p[b + MESH.cg]
+    sg = p[b + MESH.sg]
+    c1 = cw * cg + sw * sg  # cos(w t - 2 pi gamma)
+    n1 = sw * cg - cw * sg
     cl = c1
     sl = n1
-    e = e0
+    rel = 0.0
+    e = p[b + MESH.te0]
     ed = 0.0
+    ha = b + MESH_WIDTH
     for l in range(H):
         kl = p[ha + 2 * H + l]
         pl = p[ha + 3 * H + l]
+        rel += p[ha + l] * cl + p[ha + H + l] * sl
         e += kl * cl + pl * sl
         ed += (l + 1) * w * (pl * cl - kl * sl)
         cn = cl * c1 - sl * n1
         sl = sl * c1 + cl * n1
         cl = cn
-    return e, ed
+    return rel, e, ed
 
 
 @njit(NONLINEAR_SIG, cache=True, **NO_REFCOUNT)
@@ -120,19 +130,7 @@ def mesh_nonlinear(t, q, v, p, f, Kt, Ct):  # pragma: no cover - compiled
             cw = math.cos(w * t)
             sw = math.sin(w * t)
             w_prev = w
-        cg = p[b + MESH.cg]
-        sg = p[b + MESH.sg]
-        c1 = cw * cg + sw * sg  # cos(w t - 2 pi gamma)
-        n1 = sw * cg - cw * sg
-        cl = c1
-        sl = n1
-        rel = 0.0
-        ha = b + MESH_WIDTH
-        for l in range(H):
-            rel += p[ha + l] * cl + p[ha + H + l] * sl
-            cn = cl * c1 - sl * n1
-            sl = sl * c1 + cl * n1
-            cl = cn
+        rel, e, ed = _mesh_harmonics(p, b, H, cw, sw)
         dk = p[b + MESH.k] * rel
         s0 = int(p[b + MESH.ptr0])
         s1 = int(p[b + MESH.ptr1])
@@ -150,7 +148,6 @@ def mesh_nonlinear(t, q, v, p, f, Kt, Ct):  # pragma: no cover - compiled
                     for s in range(s0, s1):
                         Kt[ir, int(p[oi + s])] += ar * p[ov + s]
         if p[b + MESH.cl] != 0.0:
-            e, ed = _error(p, ha, H, c1, n1, p[b + MESH.te0], w)
             d = -e
             dd = -ed
             for r in range(s0, s1):
@@ -169,35 +166,6 @@ def mesh_nonlinear(t, q, v, p, f, Kt, Ct):  # pragma: no cover - compiled
                         Kt[ir, int(p[oi + s])] += gk * p[ov + r] * p[ov + s]
                         Ct[ir, int(p[oi + s])] += gc * p[ov + r] * p[ov + s]
     return active
-
-
-@njit(cache=True, **NO_REFCOUNT)
-def _mesh_harmonics(p, b, H, cw, sw):  # pragma: no cover - compiled
-    """``(sum of the stiffness harmonics / k_m, e, e')`` of the mesh row at ``b`` from the
-    cosine and sine of its ``w t`` (004 Eq. (106)-(107), (112); angle addition for the
-    phase and the harmonics): one loop for the split (:func:`mesh_force`) and the explicit
-    (:func:`mesh_explicit`) laws."""
-    w = p[b + MESH.w]
-    cg = p[b + MESH.cg]
-    sg = p[b + MESH.sg]
-    c1 = cw * cg + sw * sg  # cos(w t - 2 pi gamma)
-    n1 = sw * cg - cw * sg
-    cl = c1
-    sl = n1
-    rel = 0.0
-    e = p[b + MESH.te0]
-    ed = 0.0
-    ha = b + MESH_WIDTH
-    for l in range(H):
-        kl = p[ha + 2 * H + l]
-        pl = p[ha + 3 * H + l]
-        rel += p[ha + l] * cl + p[ha + H + l] * sl
-        e += kl * cl + pl * sl
-        ed += (l + 1) * w * (pl * cl - kl * sl)
-        cn = cl * c1 - sl * n1
-        sl = sl * c1 + cl * n1
-        cl = cn
-    return rel, e, ed
 
 
 @njit(FORCE_SIG, cache=True, **NO_REFCOUNT)

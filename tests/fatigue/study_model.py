@@ -10,18 +10,10 @@ from pathlib import Path
 import pandas as pd
 from fatigue_support import run_dataset, sine_force
 
-DOF_NAMES = ("x",)
-DOF_UNITS = ("m",)
-STATISTICS = ("mean", "rms")
+# the engine's own test model supplies the DOF layout and the loading of overrides
+from shearer.studies._faults import DOF_NAMES, DOF_UNITS, STATISTICS, _Loaded, load
 
-
-@dataclass(frozen=True)
-class _Loaded:
-    overrides: dict
-    origin: str = "study_model"
-
-    def provenance_table(self) -> list[dict]:
-        return [{"key": k, "value": v, "provenance": "test"} for k, v in self.overrides.items()]
+__all__ = ["DOF_NAMES", "DOF_UNITS", "STATISTICS", "load", "run"]
 
 
 @dataclass(frozen=True)
@@ -31,10 +23,6 @@ class _Result:
 
     def stored_dataset(self):
         return run_dataset(sine_force(880e3, self.x * 1e3, 20))
-
-
-def load(preset, path, overrides) -> _Loaded:
-    return _Loaded(dict(overrides or {}))
 
 
 def run(loaded: _Loaded) -> _Result:

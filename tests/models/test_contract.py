@@ -326,6 +326,13 @@ def _check_dt_halving(model, runner, dt):
 
 @pytest.mark.parametrize("name", MODELS)
 def test_statistics_converge_when_dt_halved(name):
+    """Every statistic at the preset's step against half of it. The machine models run
+    the broadband drum loads of issue 13 (the preset's default): there the vertical-pitch
+    model's eta_y3 / eta_y7 acceleration peaks at its local mode of the traction part on
+    the rocker-arm pin (389.98 / 393.48 Hz linearised), above the 189 Hz the 0.1 ms step
+    resolves (:func:`resolved_hz`): such a peak must converge at dt/2 against dt/4
+    (docs/models/vertical_pitch.md, 'Step size'); every statistic below that band,
+    welch_hz (0.5-100 Hz) included, at dt."""
     model = model_of(name)
     dt = dt_of(name)
 
@@ -333,34 +340,6 @@ def test_statistics_converge_when_dt_halved(name):
         return run(name)[1] if step == dt else run(name, **{"simulation.dt": step})[1]
 
     _check_dt_halving(model, runner, dt)
-
-
-#: the broadband drum loads of issue 13 (crescent chip, chip formation, hard inclusions),
-#: opt-in on the machine preset; the machine models' Table 6 / Table 7 statistics are
-#: read under them (benchmarks/settle_tables.py)
-BROADBAND = "src/shearer/loads/data/broadband-loads.toml"
-
-
-@pytest.mark.parametrize("name", ["traction-swing", "vertical-pitch"])
-def test_statistics_converge_when_dt_halved_under_broadband_loads(name):
-    """The machine models at the preset's 0.1 ms under the broadband loads. The
-    vertical-pitch model's eta_y3 / eta_y7 acceleration then peaks at its local mode of
-    the traction part on the rocker-arm pin (389.98 / 393.48 Hz linearised, eta_y3 / eta_y7
-    the largest shares), above the 189 Hz the step resolves (:func:`resolved_hz`): the
-    peak must converge at dt/2 against dt/4 (docs/models/vertical_pitch.md, 'Step
-    size'); every statistic below that band, welch_hz (0.5-100 Hz) included, at dt."""
-    from pathlib import Path
-
-    model = model_of(name)
-    root = Path(__file__).resolve().parents[2]
-    over = dict(short(name))
-
-    def runner(step):
-        loaded = model.load(config=root / BROADBAND,
-                            overrides={**over, "simulation.dt": f"{step} s"})
-        return run_model(model, loaded)
-
-    _check_dt_halving(model, runner, dt_of(name))
 
 
 # --- 4. bad configuration: exit 2 naming file and key ------------------------------------

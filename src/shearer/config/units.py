@@ -31,32 +31,9 @@ from __future__ import annotations
 
 import math
 import re
-import sys
 import unicodedata
 
-
-def _import_pint():
-    """``import pint`` without its dask support: pint's ``compat`` module imports
-    ``dask.base`` (and with it most of dask, 0.1-0.15 s) whenever dask is installed
-    (``find_spec("dask")``, no option or environment variable turns it off), for
-    quantities wrapping dask arrays, which the toolkit never makes (every value is
-    converted to an SI float here). So while pint is first imported, ``dask`` is marked
-    absent (``sys.modules["dask"] = None``: ``find_spec`` answers None) and unmarked
-    afterwards; dask itself is untouched and imports as usual for those who use it. Where
-    dask or pint is already imported (a study worker), pint is imported as it is."""
-    if "pint" in sys.modules or "dask" in sys.modules:
-        import pint
-        return pint
-    sys.modules["dask"] = None  # type: ignore[assignment]
-    try:
-        import pint
-    finally:
-        if "dask" in sys.modules and sys.modules["dask"] is None:
-            del sys.modules["dask"]
-    return pint
-
-
-pint = _import_pint()
+import pint
 
 
 def _registry() -> pint.UnitRegistry:
